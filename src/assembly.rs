@@ -1,0 +1,260 @@
+//! Assembly of the full mass and stiffness matrices over `q = (a0, ā0, a1..aN, b0, b1..bM)`
+//! (METHOD.md, "Matrices").
+//!
+//! Assembly sees the basis only through its samples at the quadrature points ([`Sampled`]) and
+//! its values at point-mass stations, so any functions that meet the basis contract can join.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::basis::{Basis, Jet};
+use crate::model::{Case, Model, Station};
+use crate::quadrature::Rule;
+
+/// Where each generalized coordinate sits in `q`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    pub n_bending: usize,
+    pub n_torsion: usize,
+}
+
+impl Layout {
+    /// Index of a0 (rigid heave).
+    pub const A0: usize = 0;
+    /// Index of ā0 (root slope times L).
+    pub const A0_BAR: usize = 1;
+
+    /// Number of deflection coordinates, N + 2.
+    pub fn n_deflection(&self) -> usize {
+        self.n_bending + 2
+    }
+
+    /// Number of twist coordinates, M + 1.
+    pub fn n_twist(&self) -> usize {
+        self.n_torsion + 1
+    }
+
+    /// Length of `q`.
+    pub fn size(&self) -> usize {
+        self.n_deflection() + self.n_twist()
+    }
+
+    /// Index of a_n, n = 1..N.
+    pub fn a(&self, n: usize) -> usize {
+        1 + n
+    }
+
+    /// Index of b0 (rigid root twist).
+    pub fn b0(&self) -> usize {
+        self.n_deflection()
+    }
+
+    /// Index of b_m, m = 1..M.
+    pub fn b(&self, m: usize) -> usize {
+        self.n_deflection() + m
+    }
+
+    /// Name of coordinate `i` ("a0", "a0bar", "a3", "b0", "b2").
+    pub fn name(&self, i: usize) -> String {
+        if i == Self::A0 {
+            "a0".into()
+        } else if i == Self::A0_BAR {
+            "a0bar".into()
+        } else if i < self.b0() {
+            format!("a{}", i - 1)
+        } else {
+            format!("b{}", i - self.b0())
+        }
+    }
+}
+
+/// The basis sampled at the points of a quadrature rule: computed once per station layout and
+/// basis size, then reused while only property values change.
+#[derive(Debug, Clone)]
+pub struct Sampled {
+    pub rule: Rule,
+    pub layout: Layout,
+    /// `Y_i(ξ_p)`: points × (N + 2).
+    pub y: DMatrix<f64>,
+    /// `d²Y_i/dξ²(ξ_p)`.
+    pub y_d2: DMatrix<f64>,
+    /// `Ψ_j(ξ_p)`: points × (M + 1).
+    pub phi: DMatrix<f64>,
+    /// `dΨ_j/dξ(ξ_p)`.
+    pub phi_d1: DMatrix<f64>,
+}
+
+impl Sampled {
+    pub fn new(basis: &Basis, rule: Rule) -> Sampled {
+        let layout = Layout {
+            n_bending: basis.n_bending(),
+            n_torsion: basis.n_torsion(),
+        };
+        let np = rule.len();
+        let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+        let mut y = DMatrix::zeros(np, nd);
+        let mut y_d2 = DMatrix::zeros(np, nd);
+        let mut phi = DMatrix::zeros(np, nt);
+        let mut phi_d1 = DMatrix::zeros(np, nt);
+        let mut yr = vec![Jet::default(); nd];
+        let mut pr = vec![Jet::default(); nt];
+        for (p, &xi) in rule.xi.iter().enumerate() {
+            basis.deflection_row(xi, &mut yr);
+            basis.twist_row(xi, &mut pr);
+            for (i, j) in yr.iter().enumerate() {
+                y[(p, i)] = j.v;
+                y_d2[(p, i)] = j.d2;
+            }
+            for (i, j) in pr.iter().enumerate() {
+                phi[(p, i)] = j.v;
+                phi_d1[(p, i)] = j.d1;
+            }
+        }
+        Sampled {
+            rule,
+            layout,
+            y,
+            y_d2,
+            phi,
+            phi_d1,
+        }
+    }
+}
+
+/// Full (unreduced) matrices of the energy equations.
+#[derive(Debug, Clone)]
+pub struct System {
+    pub layout: Layout,
+    /// Mass matrix (kinetic energy = ½ ω² qᵀ M q).
+    pub m: DMatrix<f64>,
+    /// Stiffness matrix (strain energy = ½ qᵀ K q, plus the suspension spring).
+    pub k: DMatrix<f64>,
+}
+
+/// Properties interpolated at the rule's points (linear in each station interval).
+fn properties_at(stations: &[Station], rule: &Rule) -> Vec<Station> {
+    rule.at
+        .iter()
+        .map(|&(k, t)| stations[k].lerp(&stations[k + 1], t))
+        .collect()
+}
+
+/// `Aᵀ diag(w) B`, the weighted Gram matrix of sampled functions.
+fn gram(a: &DMatrix<f64>, w: &[f64], b: &DMatrix<f64>) -> DMatrix<f64> {
+    let mut scaled = b.clone();
+    for (mut row, &wi) in scaled.row_iter_mut().zip(w) {
+        row *= wi;
+    }
+    a.tr_mul(&scaled)
+}
+
+/// Build `M` and `K` (METHOD.md, "Matrices"): the integrals
+/// `M_yy = ∫m Y Yᵀ dx`, `M_yφ = ∫me Y Ψᵀ dx`, `M_φφ = ∫Im Ψ Ψᵀ dx`, `K_yy = ∫EI Y'' Y''ᵀ dx`,
+/// `K_φφ = ∫GJ Ψ' Ψ'ᵀ dx` (with `d/dx = (1/L) d/dξ`), then the fuselage, point masses and — in
+/// the symmetric case only — the suspension spring.
+pub fn assemble(model: &Model, basis: &Basis, sampled: &Sampled, case: Case) -> System {
+    let layout = sampled.layout;
+    let l = model.semispan;
+    let props = properties_at(&model.stations, &sampled.rule);
+    let w = &sampled.rule.w;
+    let weights = |f: &dyn Fn(&Station) -> f64, scale: f64| -> Vec<f64> {
+        props.iter().zip(w).map(|(s, w)| w * f(s) * scale).collect()
+    };
+    let m_yy = gram(&sampled.y, &weights(&|s| s.m, l), &sampled.y);
+    let m_yp = gram(&sampled.y, &weights(&|s| s.me, l), &sampled.phi);
+    let m_pp = gram(&sampled.phi, &weights(&|s| s.im, l), &sampled.phi);
+    let k_yy = gram(
+        &sampled.y_d2,
+        &weights(&|s| s.ei, 1.0 / l.powi(3)),
+        &sampled.y_d2,
+    );
+    let k_pp = gram(
+        &sampled.phi_d1,
+        &weights(&|s| s.gj, 1.0 / l),
+        &sampled.phi_d1,
+    );
+
+    let n = layout.size();
+    let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+    let mut m = DMatrix::zeros(n, n);
+    let mut k = DMatrix::zeros(n, n);
+    m.view_mut((0, 0), (nd, nd)).copy_from(&m_yy);
+    m.view_mut((0, nd), (nd, nt)).copy_from(&m_yp);
+    m.view_mut((nd, 0), (nt, nd)).copy_from(&m_yp.transpose());
+    m.view_mut((nd, nd), (nt, nt)).copy_from(&m_pp);
+    k.view_mut((0, 0), (nd, nd)).copy_from(&k_yy);
+    k.view_mut((nd, nd), (nt, nt)).copy_from(&k_pp);
+
+    add_fuselage(model, layout, &mut m);
+    add_point_masses(model, basis, layout, &mut m);
+    if case == Case::Symmetric {
+        add_suspension(model, layout, &mut k);
+    }
+    System { layout, m, k }
+}
+
+/// The root functionals `h = y(0)`, `θ = φ(0) cosΛ − y'(0) sinΛ`, `Φ = φ(0) sinΛ + y'(0) cosΛ`
+/// as vectors over `q` (METHOD.md, "Matrices", fuselage).
+pub fn root_functionals(model: &Model, layout: Layout) -> [DVector<f64>; 3] {
+    let n = layout.size();
+    let (s, c) = model.sweep().sin_cos();
+    let l = model.semispan;
+    let mut h = DVector::zeros(n);
+    h[Layout::A0] = 1.0;
+    let mut theta = DVector::zeros(n);
+    theta[layout.b0()] = c;
+    theta[Layout::A0_BAR] = -s / l;
+    let mut roll = DVector::zeros(n);
+    roll[layout.b0()] = s;
+    roll[Layout::A0_BAR] = c / l;
+    [h, theta, roll]
+}
+
+/// `M += mF hhᵀ + mF eF (hθᵀ + θhᵀ) + IFP θθᵀ + IFR ΦΦᵀ` (METHOD.md, "Matrices").
+fn add_fuselage(model: &Model, layout: Layout, m: &mut DMatrix<f64>) {
+    let f = &model.fuselage;
+    if f.is_zero() {
+        return;
+    }
+    let [h, theta, roll] = root_functionals(model, layout);
+    *m += &h * h.transpose() * f.mass;
+    *m += (&h * theta.transpose() + &theta * h.transpose()) * (f.mass * f.e);
+    *m += &theta * theta.transpose() * f.pitch_inertia;
+    *m += &roll * roll.transpose() * f.roll_inertia;
+}
+
+/// Each point mass: `M_yy += mc Y Yᵀ`, `M_yφ += mc ec Y Ψᵀ`, `M_φφ += Jc Ψ Ψᵀ` at ξc
+/// (METHOD.md, "Matrices").
+fn add_point_masses(model: &Model, basis: &Basis, layout: Layout, m: &mut DMatrix<f64>) {
+    let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+    let mut yr = vec![Jet::default(); nd];
+    let mut pr = vec![Jet::default(); nt];
+    for p in &model.point_masses {
+        basis.deflection_row(p.x, &mut yr);
+        basis.twist_row(p.x, &mut pr);
+        let y = DVector::from_iterator(nd, yr.iter().map(|j| j.v));
+        let phi = DVector::from_iterator(nt, pr.iter().map(|j| j.v));
+        let yy = &y * y.transpose() * p.mass;
+        let yp = &y * phi.transpose() * p.me;
+        let pp = &phi * phi.transpose() * p.im;
+        let mut b = m.view_mut((0, 0), (nd, nd));
+        b += &yy;
+        let mut b = m.view_mut((0, nd), (nd, nt));
+        b += &yp;
+        let mut b = m.view_mut((nd, 0), (nt, nd));
+        b += &yp.transpose();
+        let mut b = m.view_mut((nd, nd), (nt, nt));
+        b += &pp;
+    }
+}
+
+/// `K += α g gᵀ`, `g = a0 + (eα / cosΛ) b0` (METHOD.md, "Matrices", suspension spring).
+fn add_suspension(model: &Model, layout: Layout, k: &mut DMatrix<f64>) {
+    let s = &model.suspension;
+    if s.stiffness == 0.0 {
+        return;
+    }
+    let mut g = DVector::zeros(layout.size());
+    g[Layout::A0] = 1.0;
+    g[layout.b0()] = s.e / model.sweep().cos();
+    *k += &g * g.transpose() * s.stiffness;
+}

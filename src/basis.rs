@@ -1,0 +1,270 @@
+//! Shape functions of the Ritz expansion (METHOD.md, "Ritz expansion").
+//!
+//! The expansion is `y(ξ) = a0 + ā0 ξ + Σ a_n y_n(ξ)`, `φ(ξ) = b0 + Σ b_m φ_m(ξ)`. The rigid
+//! terms (1, ξ for deflection and 1 for twist) are always present; the elastic functions are an
+//! open list of [`ShapeFunction`]s. The only contract an elastic function must meet is the
+//! clamped-root geometry (`y(0) = y'(0) = 0` for deflection, `φ(0) = 0` for twist), so that the
+//! root motion is carried by the rigid coordinates alone; [`Basis::new`] checks it.
+
+use std::f64::consts::PI;
+
+/// Value and first two derivatives with respect to ξ = x/L.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Jet {
+    pub v: f64,
+    pub d1: f64,
+    pub d2: f64,
+}
+
+/// One function of the expansion, evaluated at any ξ in 0..1.
+pub trait ShapeFunction: Send + Sync {
+    /// Value and ξ-derivatives at `xi`.
+    fn eval(&self, xi: f64) -> Jet;
+    /// Highest spatial rate (oscillation or decay) in radians per unit ξ; sizes the quadrature.
+    fn wavenumber(&self) -> f64;
+    /// A short label for tables ("y3", "phi2").
+    fn label(&self) -> String;
+}
+
+/// The n-th bending mode of a uniform cantilever, unit tip deflection:
+/// `y_n ∝ cosh βξ − cos βξ − σ(sinh βξ − sin βξ)`, `cos β cosh β = −1` (METHOD.md, "Ritz expansion").
+///
+/// Written with decaying exponentials, `cosh z − σ sinh z = ½[(1+σ)e^{−z} + (1−σ)e^{z}]`, and
+/// `(1−σ)e^{βξ} = 2(sin β − cos β − e^{−β}) e^{β(ξ−1)} / (1 − e^{−2β} + 2e^{−β} sin β)`, so nothing
+/// of size e^β is ever subtracted and n = 40 keeps ~1e-13 accuracy.
+#[derive(Debug, Clone)]
+pub struct CantileverBending {
+    n: usize,
+    beta: f64,
+    sigma: f64,
+    /// `(sin β − cos β − e^{−β}) / (1 − e^{−2β} + 2e^{−β} sin β)`, the coefficient of e^{β(ξ−1)}.
+    tip_coeff: f64,
+    /// 1 / W(1), so that the function has unit tip deflection.
+    scale: f64,
+}
+
+/// Root β_n of `cos β cosh β = −1`, found by Newton's method on the well-scaled
+/// `g(β) = cos β + 1/cosh β` (METHOD.md, "Ritz expansion").
+pub fn cantilever_beta(n: usize) -> f64 {
+    let mut b = if n <= 1 {
+        1.875_104_068_711_961
+    } else {
+        (2.0 * n as f64 - 1.0) * PI / 2.0
+    };
+    for _ in 0..50 {
+        let g = b.cos() + 1.0 / b.cosh();
+        let dg = -b.sin() - b.tanh() / b.cosh();
+        let step = g / dg;
+        b -= step;
+        if step.abs() < 1e-15 * b {
+            break;
+        }
+    }
+    b
+}
+
+impl CantileverBending {
+    /// The n-th mode, n = 1, 2, …
+    pub fn new(n: usize) -> CantileverBending {
+        let n = n.max(1);
+        let beta = cantilever_beta(n);
+        let e = (-beta).exp();
+        let den = 1.0 - e * e + 2.0 * e * beta.sin();
+        let sigma = (1.0 + e * e + 2.0 * e * beta.cos()) / den;
+        let tip_coeff = (beta.sin() - beta.cos() - e) / den;
+        let mut f = CantileverBending {
+            n,
+            beta,
+            sigma,
+            tip_coeff,
+            scale: 1.0,
+        };
+        let w1 = f.eval_unscaled(1.0).v;
+        f.scale = 1.0 / w1;
+        f
+    }
+
+    pub fn beta(&self) -> f64 {
+        self.beta
+    }
+
+    fn eval_unscaled(&self, xi: f64) -> Jet {
+        let b = self.beta;
+        let z = b * xi;
+        let a = 0.5 * (1.0 + self.sigma) * (-z).exp();
+        let bb = self.tip_coeff * (b * (xi - 1.0)).exp();
+        let (s, c) = z.sin_cos();
+        Jet {
+            v: a + bb - c + self.sigma * s,
+            d1: b * (-a + bb + s + self.sigma * c),
+            d2: b * b * (a + bb + c - self.sigma * s),
+        }
+    }
+}
+
+impl ShapeFunction for CantileverBending {
+    fn eval(&self, xi: f64) -> Jet {
+        let j = self.eval_unscaled(xi);
+        Jet {
+            v: j.v * self.scale,
+            d1: j.d1 * self.scale,
+            d2: j.d2 * self.scale,
+        }
+    }
+
+    fn wavenumber(&self) -> f64 {
+        self.beta
+    }
+
+    fn label(&self) -> String {
+        format!("y{}", self.n)
+    }
+}
+
+/// The m-th torsion mode of a uniform cantilever, unit tip twist:
+/// `φ_m(ξ) = (−1)^{m+1} sin((2m−1)πξ/2)` (METHOD.md, "Ritz expansion").
+#[derive(Debug, Clone)]
+pub struct CantileverTorsion {
+    m: usize,
+    k: f64,
+    sign: f64,
+}
+
+impl CantileverTorsion {
+    /// The m-th mode, m = 1, 2, …
+    pub fn new(m: usize) -> CantileverTorsion {
+        let m = m.max(1);
+        CantileverTorsion {
+            m,
+            k: (2.0 * m as f64 - 1.0) * PI / 2.0,
+            sign: if m % 2 == 1 { 1.0 } else { -1.0 },
+        }
+    }
+}
+
+impl ShapeFunction for CantileverTorsion {
+    fn eval(&self, xi: f64) -> Jet {
+        let (s, c) = (self.k * xi).sin_cos();
+        Jet {
+            v: self.sign * s,
+            d1: self.sign * self.k * c,
+            d2: -self.sign * self.k * self.k * s,
+        }
+    }
+
+    fn wavenumber(&self) -> f64 {
+        self.k
+    }
+
+    fn label(&self) -> String {
+        format!("phi{}", self.m)
+    }
+}
+
+/// The elastic functions of an expansion; the rigid terms are implicit.
+pub struct Basis {
+    bending: Vec<Box<dyn ShapeFunction>>,
+    torsion: Vec<Box<dyn ShapeFunction>>,
+}
+
+impl std::fmt::Debug for Basis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Basis")
+            .field("bending", &self.bending.len())
+            .field("torsion", &self.torsion.len())
+            .finish()
+    }
+}
+
+impl Basis {
+    /// The paper's basis: N cantilever bending modes and M cantilever torsion modes.
+    pub fn cantilever(n: usize, m: usize) -> Basis {
+        Basis {
+            bending: (1..=n)
+                .map(|i| Box::new(CantileverBending::new(i)) as Box<dyn ShapeFunction>)
+                .collect(),
+            torsion: (1..=m)
+                .map(|i| Box::new(CantileverTorsion::new(i)) as Box<dyn ShapeFunction>)
+                .collect(),
+        }
+    }
+
+    /// Any functions that meet the clamped-root contract (see the module documentation).
+    pub fn new(
+        bending: Vec<Box<dyn ShapeFunction>>,
+        torsion: Vec<Box<dyn ShapeFunction>>,
+    ) -> Result<Basis, String> {
+        for f in &bending {
+            let j = f.eval(0.0);
+            if j.v.abs() > 1e-12 || j.d1.abs() > 1e-12 {
+                return Err(format!(
+                    "bending function {} must have y(0) = y'(0) = 0",
+                    f.label()
+                ));
+            }
+        }
+        for f in &torsion {
+            if f.eval(0.0).v.abs() > 1e-12 {
+                return Err(format!(
+                    "torsion function {} must have phi(0) = 0",
+                    f.label()
+                ));
+            }
+        }
+        Ok(Basis { bending, torsion })
+    }
+
+    pub fn n_bending(&self) -> usize {
+        self.bending.len()
+    }
+
+    pub fn n_torsion(&self) -> usize {
+        self.torsion.len()
+    }
+
+    pub fn bending(&self) -> &[Box<dyn ShapeFunction>] {
+        &self.bending
+    }
+
+    pub fn torsion(&self) -> &[Box<dyn ShapeFunction>] {
+        &self.torsion
+    }
+
+    /// Highest wavenumber of any function (at least 1, for the rigid terms).
+    pub fn max_wavenumber(&self) -> f64 {
+        self.bending
+            .iter()
+            .chain(self.torsion.iter())
+            .map(|f| f.wavenumber())
+            .fold(1.0, f64::max)
+    }
+
+    /// Deflection shapes `Y = (1, ξ, y_1..y_N)` at ξ, written into `out` (length N + 2).
+    pub fn deflection_row(&self, xi: f64, out: &mut [Jet]) {
+        out[0] = Jet {
+            v: 1.0,
+            d1: 0.0,
+            d2: 0.0,
+        };
+        out[1] = Jet {
+            v: xi,
+            d1: 1.0,
+            d2: 0.0,
+        };
+        for (o, f) in out[2..].iter_mut().zip(&self.bending) {
+            *o = f.eval(xi);
+        }
+    }
+
+    /// Twist shapes `Ψ = (1, φ_1..φ_M)` at ξ, written into `out` (length M + 1).
+    pub fn twist_row(&self, xi: f64, out: &mut [Jet]) {
+        out[0] = Jet {
+            v: 1.0,
+            d1: 0.0,
+            d2: 0.0,
+        };
+        for (o, f) in out[1..].iter_mut().zip(&self.torsion) {
+            *o = f.eval(xi);
+        }
+    }
+}

@@ -1,0 +1,122 @@
+//! Root conditions: which generalized coordinates survive (METHOD.md, "Boundary conditions").
+//!
+//! Each case and coupling is a linear map `q = T r` onto the free coordinates `r`; the solver
+//! reduces `M_r = Tᵀ M T`, `K_r = Tᵀ K T`. The same conditions, written as constraints on the
+//! root motion `(y(0), y'(0), φ(0))`, drive the exact solutions in [`crate::exact`].
+
+use nalgebra::DMatrix;
+
+use crate::assembly::Layout;
+use crate::error::SolveError;
+use crate::model::{Case, Coupling};
+
+/// Sweep angles whose sine is below this are treated as unswept where that changes which
+/// coordinates exist (torsion-only symmetric, bending-only antisymmetric).
+const UNSWEPT: f64 = 1e-12;
+
+/// The map `q = T r` and the names of the free coordinates `r`.
+#[derive(Debug, Clone)]
+pub struct Reduction {
+    /// `size(q) × size(r)`.
+    pub t: DMatrix<f64>,
+    /// Free coordinate names, in column order ("a0", "a1", "b0+a0bar", ...).
+    pub names: Vec<String>,
+}
+
+impl Reduction {
+    /// `Tᵀ A T`.
+    pub fn reduce(&self, a: &DMatrix<f64>) -> DMatrix<f64> {
+        self.t.tr_mul(&(a * &self.t))
+    }
+}
+
+/// Build `T` for a case and coupling (METHOD.md, "Boundary conditions" table):
+///
+/// | case | constraint | free coordinates |
+/// | --- | --- | --- |
+/// | symmetric | `ā0 = −L tanΛ · b0` | a0, a1..aN, b0, b1..bM |
+/// | antisymmetric | `a0 = 0`, `b0 = (tanΛ/L) ā0` | ā0, a1..aN, b1..bM |
+/// | cantilever | `a0 = ā0 = b0 = 0` | a1..aN, b1..bM |
+///
+/// Bending only sets every b to 0 (so ā0 = 0 when symmetric, and when antisymmetric and swept,
+/// since the root cannot roll without twisting); torsion only sets every a to 0 and, in the
+/// symmetric case, is consistent only for Λ = 0.
+pub fn reduction(
+    layout: Layout,
+    case: Case,
+    coupling: Coupling,
+    sweep: f64,
+    semispan: f64,
+) -> Result<Reduction, SolveError> {
+    let tan = sweep.tan();
+    let swept = sweep.sin().abs() > UNSWEPT;
+    let mut cols: Vec<(String, Vec<(usize, f64)>)> = Vec::new();
+    let bend = coupling.has_bending();
+    let tors = coupling.has_torsion();
+    if case == Case::Symmetric && coupling == Coupling::Torsion && swept {
+        return Err(SolveError::Settings(
+            "torsion-only symmetric analysis needs sweep_deg = 0: on a swept wing the root twist b0 \
+             moves the root slope (a0bar = -L tan(sweep) b0), so twist cannot be separated from bending"
+                .into(),
+        ));
+    }
+    // Rigid deflection coordinates.
+    match case {
+        Case::Symmetric if bend => cols.push(("a0".into(), vec![(Layout::A0, 1.0)])),
+        Case::Antisymmetric if coupling == Coupling::Coupled => cols.push((
+            "a0bar".into(),
+            vec![(Layout::A0_BAR, 1.0), (layout.b0(), tan / semispan)],
+        )),
+        Case::Antisymmetric if coupling == Coupling::Bending && !swept => {
+            cols.push(("a0bar".into(), vec![(Layout::A0_BAR, 1.0)]))
+        }
+        _ => {}
+    }
+    if bend {
+        for n in 1..=layout.n_bending {
+            cols.push((format!("a{n}"), vec![(layout.a(n), 1.0)]));
+        }
+    }
+    if tors {
+        if case == Case::Symmetric {
+            let mut c = vec![(layout.b0(), 1.0)];
+            if coupling == Coupling::Coupled {
+                c.push((Layout::A0_BAR, -semispan * tan));
+            }
+            cols.push(("b0".into(), c));
+        }
+        for m in 1..=layout.n_torsion {
+            cols.push((format!("b{m}"), vec![(layout.b(m), 1.0)]));
+        }
+    }
+    if cols.is_empty() {
+        return Err(SolveError::Settings(format!(
+            "the {case} {coupling} analysis with {} bending and {} torsion functions leaves no coordinate: \
+             keep at least one cantilever function",
+            layout.n_bending, layout.n_torsion
+        )));
+    }
+    let mut t = DMatrix::zeros(layout.size(), cols.len());
+    for (j, (_, entries)) in cols.iter().enumerate() {
+        for &(i, v) in entries {
+            t[(i, j)] = v;
+        }
+    }
+    Ok(Reduction {
+        t,
+        names: cols.into_iter().map(|(n, _)| n).collect(),
+    })
+}
+
+/// The geometric root constraints of a case as rows over `(y(0), y'(0), φ(0))`, with `x`
+/// derivatives: symmetric `Φ = y'(0) cosΛ + φ(0) sinΛ = 0`; antisymmetric `y(0) = 0` and
+/// `θ = φ(0) cosΛ − y'(0) sinΛ = 0`; cantilever `y(0) = y'(0) = φ(0) = 0` (METHOD.md,
+/// "Physical model" and "Boundary conditions").
+pub fn root_constraints(case: Case, sweep: f64) -> Vec<[f64; 3]> {
+    let (s, c) = sweep.sin_cos();
+    match case {
+        Case::Symmetric => vec![[0.0, c, s]],
+        Case::Antisymmetric => vec![[1.0, 0.0, 0.0], [0.0, -s, c]],
+        Case::Cantilever => vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    }
+}

@@ -1,0 +1,4 @@
+use crate::ConvergeArgs;
+pub fn run(_a: &ConvergeArgs) -> Result<(), String> {
+    Err("converge: not built yet".into())
+}

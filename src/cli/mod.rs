@@ -1,0 +1,96 @@
+//! The subcommands. Each loads a model, calls the library, and formats the result.
+
+pub mod converge;
+pub mod render;
+pub mod solve;
+pub mod sweep;
+pub mod verify;
+pub mod workbench;
+
+use wingmodes::{Analysis, Model, Solution, Solver};
+
+use crate::AnalysisArgs;
+
+/// A loaded model and the analysis the command line asks for.
+pub struct Loaded {
+    pub model: Model,
+    pub analysis: Analysis,
+}
+
+/// Load the model and resolve the analysis: command-line flags over the model's defaults.
+pub fn load(args: &AnalysisArgs) -> Result<Loaded, String> {
+    let model = Model::load(&args.model).map_err(|e| e.to_string())?;
+    let mut analysis = Analysis::from_model(&model);
+    if let Some(c) = args.case {
+        analysis.case = c;
+    }
+    if let Some(c) = args.coupling {
+        analysis.coupling = c;
+    }
+    if let Some(n) = args.bending_modes {
+        analysis.bending_modes = n;
+    }
+    if let Some(m) = args.torsion_modes {
+        analysis.torsion_modes = m;
+    }
+    analysis
+        .check()
+        .map_err(|e| format!("--{}", e.to_string().replacen('_', "-", 1)))?;
+    Ok(Loaded { model, analysis })
+}
+
+/// Solve, turning a solver refusal into the one-line message.
+pub fn solve(l: &Loaded) -> Result<Solution, String> {
+    Solver::new()
+        .solve(&l.model, &l.analysis)
+        .map_err(|e| format!("{}: {e}", l.model.name))
+}
+
+/// Write a command's output to standard output. A reader that goes away early (`| head`) ends
+/// the output quietly; any other write failure is an error.
+pub fn emit(text: &str) -> Result<(), String> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(format!("cannot write output: {e}")),
+    }
+}
+
+/// A line for standard error (diagnostics that must not mix with the data on stdout). A
+/// closed stderr is ignored rather than a reason to fail.
+pub fn note(text: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{text}");
+}
+
+/// `v` with `digits` significant figures, plain notation for everyday magnitudes.
+pub fn sig(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-4..9).contains(&mag) {
+        return format!("{:.*e}", digits.saturating_sub(1), v);
+    }
+    let decimals = (digits as i32 - 1 - mag).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// The header lines of a report.
+pub fn header(l: &Loaded, sol: Option<&Solution>) -> String {
+    let a = &l.analysis;
+    let units = if l.model.units.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", l.model.units)
+    };
+    let coords = sol
+        .map(|s| format!(", {} coordinates", s.reduction.names.len()))
+        .unwrap_or_default();
+    format!(
+        "model: {}{units}\nanalysis: {}, {}, N = {}, M = {}{coords}, sweep {} deg",
+        l.model.name, a.case, a.coupling, a.bending_modes, a.torsion_modes, l.model.sweep_deg
+    )
+}

@@ -1,0 +1,49 @@
+//! `wingmodes sweep`: `omega_rad_s,frequency_hz,det` CSV of D(ω)/det(M_r). What the root search
+//! had to resolve goes to standard error, so standard output stays pure CSV.
+
+use wingmodes::solver::sweep_points;
+
+use super::load;
+use crate::SweepArgs;
+
+pub fn run(args: &SweepArgs) -> Result<(), String> {
+    let l = load(&args.analysis)?;
+    let sol = super::solve(&l)?;
+    let points = sweep_points(&l.model, args.points)
+        .map_err(|e| format!("--{e}").replace("sweep_points", "points"))?;
+    let omega_max = match args.omega_max.or(l.model.analysis.omega_max) {
+        Some(w) if w.is_finite() && w > 0.0 => w,
+        Some(w) => {
+            return Err(format!(
+                "--omega-max: must be a finite number > 0 (got {w})"
+            ));
+        }
+        None => sol.auto_omega_max(),
+    };
+    let sw = sol.sweep(omega_max, points, args.method);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut text = String::with_capacity(40 * points);
+    text.push_str("omega_rad_s,frequency_hz,det\n");
+    for (w, d) in sw.omega.iter().zip(&sw.det) {
+        text.push_str(&format!("{w},{},{}\n", w / two_pi, d.to_sci(9)));
+    }
+    super::emit(&text)?;
+    let roots: Vec<String> = sw
+        .roots
+        .iter()
+        .map(|w| format!("{:.6}", w / two_pi))
+        .collect();
+    let mut note = format!(
+        "# {} roots below {:.6} Hz (Sturm count {}, {} rigid): {} Hz",
+        sw.roots.len(),
+        omega_max / two_pi,
+        sw.expected,
+        sw.rigid,
+        roots.join(", ")
+    );
+    for n in &sw.notes {
+        note.push_str(&format!("\n# note: {n}"));
+    }
+    super::note(&note);
+    Ok(())
+}

@@ -1,0 +1,184 @@
+//! The generalized symmetric eigenproblem `K_r r = ω² M_r r` (METHOD.md, "Frequencies,
+//! determinant, modes").
+//!
+//! `M_r = L Lᵀ` (Cholesky), `C = L⁻¹ K_r L⁻ᵀ`, symmetric eigen of `C`, `r = L⁻ᵀ z`.
+//!
+//! When all wing mass sits in point masses, `M_r` is singular once more functions are kept than
+//! there are mass degrees of freedom; the extra roots are infinite. Then the massless directions
+//! of `M_r` are condensed out statically (exact for massless coordinates: `K₂₂ x₂ = −K₂₁ x₁`),
+//! which leaves a positive definite pencil whose roots are the finite ones.
+
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn, SymmetricEigen};
+
+use crate::error::SolveError;
+
+/// A pivot of `M_r`'s Cholesky factor below this (relative) marks a massless direction.
+const SINGULAR_PIVOT: f64 = 1e-10;
+/// Eigenvalues of `C` below this fraction of the largest are rigid-body roots.
+const RIGID: f64 = 1e-11;
+
+/// A symmetric pencil `(M, K)` with `M` positive definite, possibly the static condensation of
+/// the reduced system.
+#[derive(Debug, Clone)]
+pub struct Pencil {
+    pub m: DMatrix<f64>,
+    pub k: DMatrix<f64>,
+    /// Cholesky factor of `m`.
+    pub chol: Cholesky<f64, Dyn>,
+    /// Maps pencil coordinates back to the reduced coordinates `r` when condensed.
+    pub back: Option<DMatrix<f64>>,
+    /// Number of infinite roots removed by condensation.
+    pub infinite: usize,
+}
+
+/// Eigenvalues in ascending order with their vectors (columns, over the reduced coordinates `r`,
+/// normalized to `rᵀ M_r r = 1`).
+#[derive(Debug, Clone)]
+pub struct Eigen {
+    pub omega2: Vec<f64>,
+    pub vectors: DMatrix<f64>,
+    pub rigid: Vec<bool>,
+}
+
+impl Pencil {
+    /// Prepare `(M_r, K_r)`; condense massless directions when `M_r` is singular.
+    pub fn new(m_r: DMatrix<f64>, k_r: DMatrix<f64>) -> Result<Pencil, SolveError> {
+        let n = m_r.nrows();
+        let scale = (0..n).map(|i| m_r[(i, i)].abs()).fold(0.0, f64::max);
+        if scale <= 0.0 || !scale.is_finite() {
+            return Err(SolveError::Singular(
+                "no mass acts on the kept coordinates: the mass matrix is zero".into(),
+            ));
+        }
+        if let Some(chol) = Cholesky::new(m_r.clone()) {
+            let l = chol.l_dirty();
+            let min_pivot = (0..n)
+                .map(|i| l[(i, i)] * l[(i, i)])
+                .fold(f64::MAX, f64::min);
+            if min_pivot > SINGULAR_PIVOT * scale {
+                return Ok(Pencil {
+                    m: m_r,
+                    k: k_r,
+                    chol,
+                    back: None,
+                    infinite: 0,
+                });
+            }
+        }
+        Pencil::condensed(m_r, k_r, scale)
+    }
+
+    fn condensed(m_r: DMatrix<f64>, k_r: DMatrix<f64>, scale: f64) -> Result<Pencil, SolveError> {
+        let n = m_r.nrows();
+        let eig = SymmetricEigen::new(m_r.clone());
+        let dmax = eig
+            .eigenvalues
+            .iter()
+            .cloned()
+            .fold(0.0, f64::max)
+            .max(scale);
+        let massive: Vec<usize> = (0..n)
+            .filter(|&i| eig.eigenvalues[i] > SINGULAR_PIVOT * dmax)
+            .collect();
+        let massless: Vec<usize> = (0..n)
+            .filter(|&i| eig.eigenvalues[i] <= SINGULAR_PIVOT * dmax)
+            .collect();
+        if massive.is_empty() {
+            return Err(SolveError::Singular(
+                "no mass acts on the kept coordinates: the mass matrix is zero".into(),
+            ));
+        }
+        let q1 = eig.eigenvectors.select_columns(&massive);
+        let q2 = eig.eigenvectors.select_columns(&massless);
+        let k11 = q1.tr_mul(&(&k_r * &q1));
+        let k12 = q1.tr_mul(&(&k_r * &q2));
+        let k22 = q2.tr_mul(&(&k_r * &q2));
+        let k22c = Cholesky::new(k22).ok_or_else(|| {
+            SolveError::Singular(format!(
+                "the model carries mass in only {} of the {n} kept coordinates and some of the others \
+                 carry neither mass nor stiffness: keep at most {} functions in all, or add mass",
+                massive.len(),
+                massive.len()
+            ))
+        })?;
+        // x₂ = −K₂₂⁻¹ K₂₁ x₁ ; back = Q₁ + Q₂ (−K₂₂⁻¹ K₂₁)
+        let g = -k22c.solve(&k12.transpose());
+        let k = &k11 + &k12 * &g;
+        let k = (&k + k.transpose()) * 0.5;
+        let m = DMatrix::from_diagonal(&DVector::from_iterator(
+            massive.len(),
+            massive.iter().map(|&i| eig.eigenvalues[i]),
+        ));
+        let back = &q1 + &q2 * &g;
+        let chol = Cholesky::new(m.clone()).ok_or_else(|| {
+            SolveError::Numerical("condensed mass matrix is not positive definite".into())
+        })?;
+        Ok(Pencil {
+            m,
+            k,
+            chol,
+            back: Some(back),
+            infinite: massless.len(),
+        })
+    }
+
+    /// Number of finite roots.
+    pub fn len(&self) -> usize {
+        self.m.nrows()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.m.nrows() == 0
+    }
+
+    /// `C = L⁻¹ K L⁻ᵀ`, symmetric, with the same eigenvalues ω² as the pencil.
+    pub fn standard_form(&self) -> DMatrix<f64> {
+        let l = self.chol.l();
+        let mut x = self.k.clone();
+        // X = L⁻¹ K, then C = (L⁻¹ Xᵀ) = L⁻¹ K L⁻ᵀ.
+        if !l.solve_lower_triangular_mut(&mut x) {
+            return self.k.clone();
+        }
+        let mut c = x.transpose();
+        l.solve_lower_triangular_mut(&mut c);
+        (&c + c.transpose()) * 0.5
+    }
+
+    /// `ln det M` from the Cholesky factor.
+    pub fn ln_det_m(&self) -> f64 {
+        let l = self.chol.l_dirty();
+        (0..self.len()).map(|i| 2.0 * l[(i, i)].ln()).sum()
+    }
+
+    /// All eigenpairs, ascending, vectors over the reduced coordinates and mass-normalized.
+    pub fn eigen(&self) -> Result<Eigen, SolveError> {
+        let c = self.standard_form();
+        let se = SymmetricEigen::try_new(c, f64::EPSILON, 10_000).ok_or_else(|| {
+            SolveError::Numerical("the symmetric eigensolver did not converge".into())
+        })?;
+        let mut order: Vec<usize> = (0..se.eigenvalues.len()).collect();
+        order.sort_by(|&a, &b| se.eigenvalues[a].total_cmp(&se.eigenvalues[b]));
+        let lmax = se.eigenvalues.iter().cloned().fold(0.0, f64::max);
+        let z = se.eigenvectors.select_columns(&order);
+        // r = L⁻ᵀ z
+        let mut x = z;
+        self.chol.l().tr_solve_lower_triangular_mut(&mut x);
+        let vectors = match &self.back {
+            Some(b) => b * x,
+            None => x,
+        };
+        let mut omega2 = Vec::with_capacity(order.len());
+        let mut rigid = Vec::with_capacity(order.len());
+        for &i in &order {
+            let l = se.eigenvalues[i];
+            let is_rigid = l.abs() <= RIGID * lmax || lmax <= 0.0;
+            rigid.push(is_rigid);
+            omega2.push(if is_rigid { 0.0 } else { l.max(0.0) });
+        }
+        Ok(Eigen {
+            omega2,
+            vectors,
+            rigid,
+        })
+    }
+}

@@ -1,0 +1,146 @@
+//! `wingmodes`: the command line. With no subcommand it opens the workbench; the headless
+//! subcommands serve scripts and tests. Everything here is a thin layer over the library.
+
+mod cli;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use wingmodes::determinant::Method;
+use wingmodes::{Case, Coupling};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "wingmodes",
+    version,
+    about = "Coupled bending-torsion modes of swept wings (NACA TN 1747), with a terminal workbench",
+    args_conflicts_with_subcommands = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    /// Model file to open in the workbench (default: the embedded NACA TN 1747 airplane).
+    model: Option<PathBuf>,
+    /// Draw charts and borders with ASCII only.
+    #[arg(long)]
+    ascii: bool,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Natural frequencies (and optionally mode shapes) of a model.
+    Solve(SolveArgs),
+    /// The characteristic determinant D(ω)/det(M_r) over a frequency range, as CSV.
+    Sweep(SweepArgs),
+    /// Ritz frequencies against the exact solution, when the model has one.
+    Verify(VerifyArgs),
+    /// Frequencies as the number of terms grows.
+    Converge(ConvergeArgs),
+    /// Replay keys in the workbench headlessly and print the final frame.
+    Render(RenderArgs),
+}
+
+/// Analysis options shared by the commands; each overrides the model's `analysis` block.
+#[derive(Args, Debug, Clone)]
+pub struct AnalysisArgs {
+    /// Model file, or - for standard input.
+    pub model: PathBuf,
+    /// symmetric | antisymmetric | cantilever
+    #[arg(long)]
+    pub case: Option<Case>,
+    /// coupled | bending | torsion
+    #[arg(long)]
+    pub coupling: Option<Coupling>,
+    /// N, cantilever bending functions (0..40).
+    #[arg(long)]
+    pub bending_modes: Option<usize>,
+    /// M, cantilever torsion functions (0..40).
+    #[arg(long)]
+    pub torsion_modes: Option<usize>,
+}
+
+#[derive(Args, Debug)]
+pub struct SolveArgs {
+    #[command(flatten)]
+    pub analysis: AnalysisArgs,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// With --json: add each mode's shape at 101 stations.
+    #[arg(long)]
+    pub shapes: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub analysis: AnalysisArgs,
+    /// Upper end of the sweep, rad/s (default: the model's, else automatic).
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega_max: Option<f64>,
+    /// Number of sweep points (default: the model's, else 800).
+    #[arg(long)]
+    pub points: Option<usize>,
+    /// tridiagonal (Sturm-checked, default) | lu (the paper's Crout method at every point)
+    #[arg(long, default_value = "tridiagonal")]
+    pub method: Method,
+}
+
+#[derive(Args, Debug)]
+pub struct VerifyArgs {
+    #[command(flatten)]
+    pub analysis: AnalysisArgs,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ConvergeArgs {
+    #[command(flatten)]
+    pub analysis: AnalysisArgs,
+    /// Largest N = M in the study (2..40); rows are 2, 4, ... up to it.
+    #[arg(long, default_value_t = 12)]
+    pub max_terms: usize,
+    /// Number of elastic modes followed.
+    #[arg(long, default_value_t = 4)]
+    pub modes: usize,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Model file, or - for standard input.
+    pub model: PathBuf,
+    /// Frame size, WxH.
+    #[arg(long, default_value = "120x40")]
+    pub size: String,
+    /// Keys to replay, vim notation: "jj<Enter>1.2e10<Enter>c".
+    #[arg(long, default_value = "")]
+    pub keys: String,
+    /// ASCII glyphs only.
+    #[arg(long)]
+    pub ascii: bool,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Solve(a)) => cli::solve::run(&a),
+        Some(Command::Sweep(a)) => cli::sweep::run(&a),
+        Some(Command::Verify(a)) => cli::verify::run(&a),
+        Some(Command::Converge(a)) => cli::converge::run(&a),
+        Some(Command::Render(a)) => cli::render::run(&a),
+        None => cli::workbench::run(cli.model.as_deref(), cli.ascii),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            cli::note(&format!("wingmodes: {message}"));
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,96 @@
+//! Mode shapes `y(ξ)`, `φ(ξ)` from generalized coordinates (METHOD.md, "Frequencies,
+//! determinant, modes": a mode is `q = T r`, and the expansion gives the shapes).
+
+use nalgebra::DVector;
+
+use crate::assembly::Layout;
+use crate::basis::{Basis, Jet};
+
+/// Deflection and twist sampled along the span.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shape {
+    /// ξ = x/L.
+    pub x: Vec<f64>,
+    /// Deflection of the elastic axis (length units of the model).
+    pub y: Vec<f64>,
+    /// Twist, radians.
+    pub phi: Vec<f64>,
+}
+
+/// `y(ξ) = a0 + ā0 ξ + Σ a_n y_n(ξ)` and `φ(ξ) = b0 + Σ b_m φ_m(ξ)` at one station.
+pub fn evaluate(basis: &Basis, layout: Layout, q: &DVector<f64>, xi: f64) -> (f64, f64) {
+    let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+    let mut yr = vec![Jet::default(); nd];
+    let mut pr = vec![Jet::default(); nt];
+    basis.deflection_row(xi, &mut yr);
+    basis.twist_row(xi, &mut pr);
+    let y = yr.iter().enumerate().map(|(i, j)| j.v * q[i]).sum();
+    let phi = pr.iter().enumerate().map(|(i, j)| j.v * q[nd + i]).sum();
+    (y, phi)
+}
+
+/// The shape at `points` equally spaced stations from root to tip.
+pub fn mode_shape(basis: &Basis, layout: Layout, q: &DVector<f64>, points: usize) -> Shape {
+    let points = points.max(2);
+    let mut s = Shape {
+        x: Vec::with_capacity(points),
+        y: Vec::with_capacity(points),
+        phi: Vec::with_capacity(points),
+    };
+    for i in 0..points {
+        let xi = i as f64 / (points - 1) as f64;
+        let (y, phi) = evaluate(basis, layout, q, xi);
+        s.x.push(xi);
+        s.y.push(y);
+        s.phi.push(phi);
+    }
+    s
+}
+
+/// Choose the sign of a mode so that its dominant field (bending when `bending_fraction ≥ ½`)
+/// is positive at the tip, or at its largest value where the tip is a node.
+pub fn fix_sign(
+    basis: &Basis,
+    layout: Layout,
+    q: DVector<f64>,
+    bending_fraction: f64,
+) -> DVector<f64> {
+    let s = mode_shape(basis, layout, &q, 41);
+    let v = if bending_fraction >= 0.5 {
+        &s.y
+    } else {
+        &s.phi
+    };
+    let max = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let tip = *v.last().unwrap_or(&0.0);
+    let reference = if tip.abs() > 1e-6 * max {
+        tip
+    } else {
+        v.iter()
+            .cloned()
+            .fold(0.0, |m: f64, x| if x.abs() > m.abs() { x } else { m })
+    };
+    if reference < 0.0 { -q } else { q }
+}
+
+/// Stations where a sampled curve changes sign (linear interpolation between samples); a curve
+/// that is zero everywhere has no nodes. The root, where a clamped field is zero, is not a node.
+pub fn nodes(x: &[f64], v: &[f64]) -> Vec<f64> {
+    let max = v.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    if max == 0.0 {
+        return Vec::new();
+    }
+    let tol = 1e-9 * max;
+    let mut out = Vec::new();
+    for i in 1..v.len().min(x.len()) {
+        let (a, b) = (v[i - 1], v[i]);
+        if a.abs() <= tol {
+            continue;
+        }
+        if a * b < 0.0 || (b.abs() <= tol && i + 1 < v.len() && a * v[i + 1] < 0.0) {
+            let t = a / (a - b);
+            out.push(x[i - 1] + t * (x[i] - x[i - 1]));
+        }
+    }
+    out
+}

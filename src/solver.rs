@@ -1,0 +1,244 @@
+//! The whole Ritz solution of one model under one analysis: basis → quadrature → assembly →
+//! boundary reduction → eigenproblem → modes. [`Solver`] keeps the sampled basis between solves
+//! so an edit that leaves the station positions and term counts alone re-samples nothing.
+
+use std::sync::Arc;
+
+use nalgebra::DVector;
+
+use crate::assembly::{Layout, Sampled, System, assemble};
+use crate::basis::Basis;
+use crate::boundary::{Reduction, reduction};
+use crate::determinant::{self, Method, Sweep};
+use crate::eigen::Pencil;
+use crate::error::{FieldError, SolveError};
+use crate::model::{Case, Coupling, Model, check_mode_count, check_sweep_points};
+use crate::quadrature::Rule;
+use crate::shapes::{self, Shape};
+
+/// Default number of cantilever functions per field when a model does not say.
+pub const DEFAULT_MODES: usize = 8;
+/// Default number of determinant sweep points.
+pub const DEFAULT_SWEEP_POINTS: usize = 800;
+
+/// What to solve: root case, coupling and the number of cantilever functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Analysis {
+    pub case: Case,
+    pub coupling: Coupling,
+    /// N, cantilever bending functions.
+    pub bending_modes: usize,
+    /// M, cantilever torsion functions.
+    pub torsion_modes: usize,
+}
+
+impl Analysis {
+    /// The model's stored defaults, or symmetric, coupled, N = M = 8.
+    pub fn from_model(model: &Model) -> Analysis {
+        let a = &model.analysis;
+        Analysis {
+            case: a.case.unwrap_or_default(),
+            coupling: a.coupling.unwrap_or_default(),
+            bending_modes: a.bending_modes.unwrap_or(DEFAULT_MODES),
+            torsion_modes: a.torsion_modes.unwrap_or(DEFAULT_MODES),
+        }
+    }
+
+    pub fn check(&self) -> Result<(), FieldError> {
+        check_mode_count("bending_modes", self.bending_modes)?;
+        check_mode_count("torsion_modes", self.torsion_modes)
+    }
+}
+
+/// Sweep settings resolved from the model and the command line.
+pub fn sweep_points(model: &Model, override_points: Option<usize>) -> Result<usize, FieldError> {
+    let p = override_points
+        .or(model.analysis.sweep_points)
+        .unwrap_or(DEFAULT_SWEEP_POINTS);
+    check_sweep_points("sweep_points", p)?;
+    Ok(p)
+}
+
+/// One natural mode.
+#[derive(Debug, Clone)]
+pub struct Mode {
+    /// 1-based, ascending in frequency (rigid modes first).
+    pub n: usize,
+    /// Circular frequency, rad/s (0 for rigid-body modes).
+    pub omega: f64,
+    pub rigid: bool,
+    /// Full generalized coordinates `q = T r`, mass-normalized (`qᵀ M q = 1`).
+    pub q: DVector<f64>,
+    /// Share of bending in the wing's strain energy (kinetic energy for rigid modes), 0..1.
+    pub bending_fraction: f64,
+}
+
+impl Mode {
+    pub fn hz(&self) -> f64 {
+        self.omega / (2.0 * std::f64::consts::PI)
+    }
+
+    /// "bending" or "torsion", whichever dominates.
+    pub fn content(&self) -> &'static str {
+        if self.bending_fraction >= 0.5 {
+            "bending"
+        } else {
+            "torsion"
+        }
+    }
+}
+
+/// Everything one solve produced.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    pub analysis: Analysis,
+    pub basis: Arc<Basis>,
+    pub system: System,
+    pub reduction: Reduction,
+    pub pencil: Pencil,
+    pub modes: Vec<Mode>,
+}
+
+impl Solution {
+    pub fn layout(&self) -> Layout {
+        self.system.layout
+    }
+
+    /// Elastic modes only.
+    pub fn elastic(&self) -> impl Iterator<Item = &Mode> {
+        self.modes.iter().filter(|m| !m.rigid)
+    }
+
+    /// A sweep upper end that shows the first few elastic roots: 1.25 × the fifth elastic
+    /// frequency (or the highest, when there are fewer).
+    pub fn auto_omega_max(&self) -> f64 {
+        let el: Vec<f64> = self.elastic().map(|m| m.omega).collect();
+        match el.get(4).or(el.last()) {
+            Some(&w) if w > 0.0 => 1.25 * w,
+            _ => 1.0,
+        }
+    }
+
+    /// The determinant sweep of this solution.
+    pub fn sweep(&self, omega_max: f64, points: usize, method: Method) -> Sweep {
+        determinant::sweep(&self.pencil, omega_max, points, method)
+    }
+
+    /// The shape of mode `i` (0-based) at `points` equally spaced stations.
+    pub fn shape(&self, i: usize, points: usize) -> Shape {
+        shapes::mode_shape(&self.basis, self.layout(), &self.modes[i].q, points)
+    }
+
+    /// Infinite roots dropped because the mass matrix was singular.
+    pub fn infinite_roots(&self) -> usize {
+        self.pencil.infinite
+    }
+}
+
+/// Solves models, reusing the basis and its samples while they still fit.
+#[derive(Default)]
+pub struct Solver {
+    basis: Option<Arc<Basis>>,
+    sampled: Option<Arc<Sampled>>,
+}
+
+impl Solver {
+    pub fn new() -> Solver {
+        Solver::default()
+    }
+
+    fn basis(&mut self, n: usize, m: usize) -> Arc<Basis> {
+        if let Some(b) = &self.basis
+            && b.n_bending() == n
+            && b.n_torsion() == m
+        {
+            return b.clone();
+        }
+        let b = Arc::new(Basis::cantilever(n, m));
+        self.basis = Some(b.clone());
+        self.sampled = None;
+        b
+    }
+
+    fn sampled(&mut self, basis: &Basis, xs: &[f64]) -> Arc<Sampled> {
+        let k = basis.max_wavenumber();
+        if let Some(s) = &self.sampled
+            && s.rule.fits(xs, k)
+        {
+            return s.clone();
+        }
+        let s = Arc::new(Sampled::new(basis, Rule::new(xs, k)));
+        self.sampled = Some(s.clone());
+        s
+    }
+
+    /// Solve a (validated) model.
+    pub fn solve(&mut self, model: &Model, analysis: &Analysis) -> Result<Solution, SolveError> {
+        analysis
+            .check()
+            .map_err(|e| SolveError::Settings(e.to_string()))?;
+        let basis = self.basis(analysis.bending_modes, analysis.torsion_modes);
+        let xs: Vec<f64> = model.stations.iter().map(|s| s.x).collect();
+        let sampled = self.sampled(&basis, &xs);
+        let system = assemble(model, &basis, &sampled, analysis.case);
+        let red = reduction(
+            system.layout,
+            analysis.case,
+            analysis.coupling,
+            model.sweep(),
+            model.semispan,
+        )?;
+        let pencil = Pencil::new(red.reduce(&system.m), red.reduce(&system.k))?;
+        let eig = pencil.eigen()?;
+        let modes = eig
+            .omega2
+            .iter()
+            .enumerate()
+            .map(|(i, &w2)| {
+                let q = &red.t * eig.vectors.column(i);
+                let bending_fraction = bending_fraction(&system, &q, eig.rigid[i]);
+                Mode {
+                    n: i + 1,
+                    omega: w2.sqrt(),
+                    rigid: eig.rigid[i],
+                    q: shapes::fix_sign(&basis, system.layout, q, bending_fraction),
+                    bending_fraction,
+                }
+            })
+            .collect();
+        Ok(Solution {
+            analysis: *analysis,
+            basis,
+            system,
+            reduction: red,
+            pencil,
+            modes,
+        })
+    }
+}
+
+/// Solve once without keeping a cache.
+pub fn solve(model: &Model, analysis: &Analysis) -> Result<Solution, SolveError> {
+    Solver::new().solve(model, analysis)
+}
+
+/// Share of bending in the wing strain energy `½∫EI y''²` vs `½∫GJ φ'²`; the rigid coordinates
+/// carry no strain (and the spring, which acts on a0 and b0 only, is left out). Rigid-body modes
+/// use the kinetic energy of the deflection and twist blocks instead.
+fn bending_fraction(sys: &System, q: &DVector<f64>, rigid: bool) -> f64 {
+    let l = sys.layout;
+    let (nd, nt) = (l.n_deflection(), l.n_twist());
+    let quad = |a: &nalgebra::DMatrix<f64>, start: usize, len: usize| {
+        let v = q.rows(start, len);
+        let blk = a.view((start, start), (len, len));
+        (v.transpose() * blk * v)[(0, 0)]
+    };
+    let ub = quad(&sys.k, 2, nd - 2);
+    let ut = quad(&sys.k, nd + 1, nt - 1);
+    let (b, t) = if !rigid && ub + ut > 0.0 {
+        (ub, ut)
+    } else {
+        (quad(&sys.m, 0, nd), quad(&sys.m, nd, nt))
+    };
+    if b + t > 0.0 { b / (b + t) } else { 0.5 }
+}

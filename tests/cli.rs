@@ -1,0 +1,280 @@
+//! The command line end to end: the real binary, its JSON parsed and checked, its CSV parsed,
+//! and its errors.
+
+mod common;
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+use common::*;
+
+fn wingmodes(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wingmodes"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run wingmodes")
+}
+
+fn with_stdin(args: &[&str], input: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wingmodes"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    assert!(
+        o.status.success(),
+        "failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+/// A failure: non-zero exit, nothing on stdout, one line on stderr containing `parts`.
+#[track_caller]
+fn fails(o: &Output, parts: &[&str]) {
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "one line: {err}");
+    assert!(err.starts_with("wingmodes: "), "{err}");
+    for p in parts {
+        assert!(err.contains(p), "{err:?} should contain {p:?}");
+    }
+    assert!(o.stdout.is_empty());
+}
+
+fn hz_of(v: &serde_json::Value) -> Vec<(f64, bool)> {
+    v["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| {
+            (
+                m["frequency_hz"].as_f64().unwrap(),
+                m["rigid"].as_bool().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn solve_json_reproduces_reference_section_2() {
+    let out = stdout(&wingmodes(&[
+        "solve",
+        "models/naca_tn1747_swept.yaml",
+        "--json",
+    ]));
+    let v: serde_json::Value = serde_json::from_str(out.trim()).expect("exactly one JSON object");
+    assert_eq!(v["model"], "NACA TN 1747 swept-wing example");
+    assert_eq!(v["units"], "in-lb-s");
+    assert_eq!(v["case"], "symmetric");
+    assert_eq!(v["coupling"], "coupled");
+    assert_eq!(v["bending_modes"], 12);
+    assert_eq!(v["torsion_modes"], 12);
+    let modes = hz_of(&v);
+    assert_eq!(modes.len(), 26, "every eigenvalue");
+    assert!(modes.windows(2).all(|w| w[0].0 <= w[1].0), "ascending");
+    assert_eq!(modes.iter().filter(|m| m.1).count(), 2);
+    assert!(modes[..2].iter().all(|m| m.1 && m.0 == 0.0));
+    let elastic: Vec<f64> = modes.iter().filter(|m| !m.1).map(|m| m.0).collect();
+    assert_row(
+        &elastic,
+        &[8.64871, 25.0489, 51.1264, 75.0164],
+        1e-5,
+        "symmetric exact",
+    );
+    for (i, m) in v["modes"].as_array().unwrap().iter().enumerate() {
+        assert_eq!(m["n"], i + 1);
+        let w = m["omega_rad_s"].as_f64().unwrap();
+        assert_rel(
+            w / (2.0 * std::f64::consts::PI) + 1e-300,
+            m["frequency_hz"].as_f64().unwrap() + 1e-300,
+            1e-12,
+            "Hz",
+        );
+    }
+
+    let out = stdout(&wingmodes(&[
+        "solve",
+        "models/naca_tn1747_swept.yaml",
+        "--json",
+        "--case",
+        "antisymmetric",
+        "--bending-modes",
+        "2",
+        "--torsion-modes",
+        "1",
+    ]));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let elastic: Vec<f64> = hz_of(&v).iter().filter(|m| !m.1).map(|m| m.0).collect();
+    assert_row(
+        &elastic,
+        &[14.6493, 26.8316, 51.7482],
+        1e-5,
+        "antisymmetric (ā0,a1,a2,b1)",
+    );
+}
+
+#[test]
+fn solve_shapes_adds_101_points_per_mode() {
+    let out = stdout(&wingmodes(&[
+        "solve",
+        "models/naca_tn1747_swept.yaml",
+        "--json",
+        "--shapes",
+        "--case",
+        "cantilever",
+        "--bending-modes",
+        "4",
+        "--torsion-modes",
+        "4",
+    ]));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for m in v["modes"].as_array().unwrap() {
+        let s = &m["shape"];
+        for k in ["x", "y", "phi"] {
+            assert_eq!(s[k].as_array().unwrap().len(), 101);
+        }
+        // Clamped root.
+        assert!(s["y"][0].as_f64().unwrap().abs() < 1e-12);
+        assert!(s["phi"][0].as_f64().unwrap().abs() < 1e-12);
+    }
+    // The first cantilever mode is bending with no node; the second is torsion, tip twist > 0.
+    let m1 = &v["modes"][0]["shape"];
+    assert!(m1["y"][100].as_f64().unwrap() > 0.0);
+    let m2 = &v["modes"][1]["shape"];
+    assert!(m2["phi"][100].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn solve_table_has_one_row_per_mode() {
+    let out = stdout(&wingmodes(&["solve", "models/transport_wing.yaml"]));
+    assert!(out.contains("generic transport wing with engine"));
+    let rows: Vec<&str> = out
+        .lines()
+        .filter(|l| l.contains("elastic") || l.contains("rigid"))
+        .collect();
+    // symmetric: a0, a1..a10, b0, b1..b8
+    assert_eq!(rows.len(), 1 + 10 + 1 + 8);
+}
+
+#[test]
+fn sweep_csv_changes_sign_at_the_frequencies() {
+    let json = stdout(&wingmodes(&[
+        "solve",
+        "models/transport_wing.yaml",
+        "--json",
+    ]));
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let elastic: Vec<f64> = hz_of(&v).iter().filter(|m| !m.1).map(|m| m.0).collect();
+    for method in ["tridiagonal", "lu"] {
+        let o = wingmodes(&[
+            "sweep",
+            "models/transport_wing.yaml",
+            "--omega-max",
+            "120",
+            "--points",
+            "600",
+            "--method",
+            method,
+        ]);
+        let csv = stdout(&o);
+        let mut lines = csv.lines();
+        assert_eq!(lines.next(), Some("omega_rad_s,frequency_hz,det"));
+        let rows: Vec<(f64, f64, f64)> = lines
+            .map(|l| {
+                let f: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+                (f[0], f[1], f[2])
+            })
+            .collect();
+        assert_eq!(rows.len(), 600);
+        assert_rel(rows.last().unwrap().0, 120.0, 1e-12, "omega_max");
+        let changes: Vec<(f64, f64)> = rows
+            .windows(2)
+            .filter(|w| w[0].2.signum() != w[1].2.signum())
+            .map(|w| (w[0].1, w[1].1))
+            .collect();
+        let inside: Vec<f64> = elastic
+            .iter()
+            .cloned()
+            .filter(|&f| f < 120.0 / (2.0 * std::f64::consts::PI))
+            .collect();
+        assert_eq!(changes.len(), inside.len(), "{method}");
+        for ((a, b), f) in changes.iter().zip(&inside) {
+            assert!(a < f && f <= b, "{method}: {f} Hz not in ({a}, {b}]");
+        }
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(&format!("{} roots", inside.len())), "{err}");
+    }
+}
+
+#[test]
+fn model_from_standard_input() {
+    let text = std::fs::read_to_string(model_path("uniform_cantilever.yaml")).unwrap();
+    let out = stdout(&with_stdin(
+        &["solve", "-", "--json", "--coupling", "bending"],
+        &text,
+    ));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_rel(
+        v["modes"][0]["omega_rad_s"].as_f64().unwrap(),
+        3.51602,
+        1e-5,
+        "stdin model",
+    );
+    fails(
+        &with_stdin(&["solve", "-"], "name: [oops"),
+        &["<stdin>", "line"],
+    );
+}
+
+#[test]
+fn errors_are_one_line_and_non_zero() {
+    fails(
+        &wingmodes(&["solve", "no/such/model.yaml"]),
+        &["no/such/model.yaml", "no such file"],
+    );
+    fails(
+        &wingmodes(&[
+            "solve",
+            "models/naca_tn1747_swept.yaml",
+            "--bending-modes",
+            "41",
+        ]),
+        &["--bending-modes", "at most 40"],
+    );
+    fails(
+        &wingmodes(&[
+            "solve",
+            "models/naca_tn1747_swept.yaml",
+            "--coupling",
+            "torsion",
+        ]),
+        &["sweep_deg = 0"],
+    );
+    fails(
+        &wingmodes(&[
+            "sweep",
+            "models/naca_tn1747_swept.yaml",
+            "--omega-max",
+            "-3",
+        ]),
+        &["--omega-max"],
+    );
+    fails(
+        &wingmodes(&["sweep", "models/naca_tn1747_swept.yaml", "--points", "1"]),
+        &["--points"],
+    );
+    fails(&wingmodes(&["solve", "models"]), &["models", "directory"]);
+}

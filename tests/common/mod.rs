@@ -1,0 +1,66 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use wingmodes::{Analysis, Case, Coupling, Model, Solution, solve};
+
+pub fn model_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("models")
+        .join(name)
+}
+
+pub fn model(name: &str) -> Model {
+    Model::load(&model_path(name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn run(model: &Model, case: Case, coupling: Coupling, n: usize, m: usize) -> Solution {
+    let a = Analysis {
+        case,
+        coupling,
+        bending_modes: n,
+        torsion_modes: m,
+    };
+    solve(model, &a).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Elastic frequencies in Hz.
+pub fn elastic_hz(s: &Solution) -> Vec<f64> {
+    s.elastic().map(|m| m.hz()).collect()
+}
+
+/// Elastic circular frequencies, rad/s.
+pub fn elastic_rad(s: &Solution) -> Vec<f64> {
+    s.elastic().map(|m| m.omega).collect()
+}
+
+#[track_caller]
+pub fn assert_rel(got: f64, want: f64, tol: f64, what: &str) {
+    let rel = ((got - want) / want).abs();
+    assert!(
+        rel <= tol,
+        "{what}: got {got}, want {want} (relative error {rel:.3e} > {tol:.1e})"
+    );
+}
+
+/// Compare the leading values to a reference row.
+#[track_caller]
+pub fn assert_row(got: &[f64], want: &[f64], tol: f64, what: &str) {
+    assert!(
+        got.len() >= want.len(),
+        "{what}: {} values, need {}",
+        got.len(),
+        want.len()
+    );
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        assert_rel(*g, *w, tol, &format!("{what}, mode {}", i + 1));
+    }
+}
+
+/// The paper's airplane with another sweep angle.
+pub fn paper_airplane(sweep_deg: f64) -> Model {
+    let mut m = model("naca_tn1747_swept.yaml");
+    m.sweep_deg = sweep_deg;
+    m
+}

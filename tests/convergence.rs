@@ -1,0 +1,54 @@
+//! Ritz frequencies are upper bounds that decrease monotonically as functions are added
+//! (nested bases: Cauchy interlacing), for every mode of every case.
+
+mod common;
+use common::*;
+use wingmodes::{Case, Coupling};
+
+#[track_caller]
+fn monotone(model: &wingmodes::Model, case: Case, coupling: Coupling, max: usize) {
+    let mut prev: Option<Vec<f64>> = None;
+    for n in 1..=max {
+        for (nb, nt) in [(n, n.saturating_sub(1).max(1)), (n, n)] {
+            let s = run(model, case, coupling, nb, nt);
+            let w: Vec<f64> = s.modes.iter().map(|m| m.omega).collect();
+            if let Some(p) = &prev {
+                for (k, (a, b)) in w.iter().zip(p).enumerate() {
+                    assert!(
+                        *a <= b * (1.0 + 1e-10) + 1e-9,
+                        "{case} {coupling} N={nb} M={nt}: mode {} rose from {b} to {a}",
+                        k + 1
+                    );
+                }
+            }
+            prev = Some(w);
+        }
+    }
+}
+
+#[test]
+fn paper_airplane_converges_from_above() {
+    for case in [Case::Symmetric, Case::Antisymmetric, Case::Cantilever] {
+        monotone(&paper_airplane(45.0), case, Coupling::Coupled, 14);
+    }
+}
+
+#[test]
+fn transport_wing_converges_from_above() {
+    for case in [Case::Symmetric, Case::Antisymmetric, Case::Cantilever] {
+        monotone(&model("transport_wing.yaml"), case, Coupling::Coupled, 12);
+    }
+}
+
+#[test]
+fn uncoupled_variants_converge_from_above() {
+    let beam = model("free_free_beam.yaml");
+    monotone(&beam, Case::Symmetric, Coupling::Bending, 12);
+    monotone(&beam, Case::Antisymmetric, Coupling::Bending, 12);
+    monotone(
+        &model("transport_wing.yaml"),
+        Case::Cantilever,
+        Coupling::Torsion,
+        12,
+    );
+}
