@@ -462,7 +462,7 @@ mod tests {
     fn sci_notation_beyond_f64_range() {
         let v = SignedLog {
             sign: -1.0,
-            log10: 450.0915,
+            log10: 450.0 + 1.234f64.log10(),
         };
         assert_eq!(v.to_sci(3), "-1.234e+450");
         let v = SignedLog {

@@ -26,9 +26,11 @@
 pub mod assembly;
 pub mod basis;
 pub mod boundary;
+pub mod convergence;
 pub mod determinant;
 pub mod eigen;
 pub mod error;
+pub mod exact;
 pub mod model;
 pub mod quadrature;
 pub mod shapes;

@@ -278,3 +278,105 @@ fn errors_are_one_line_and_non_zero() {
     );
     fails(&wingmodes(&["solve", "models"]), &["models", "directory"]);
 }
+
+#[test]
+fn verify_compares_ritz_with_exact() {
+    let out = stdout(&wingmodes(&[
+        "verify",
+        "models/naca_tn1747_swept.yaml",
+        "--json",
+    ]));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["exact"], true);
+    let modes = v["modes"].as_array().unwrap();
+    let elastic: Vec<&serde_json::Value> = modes.iter().filter(|m| m["rigid"] == false).collect();
+    let exact: Vec<f64> = elastic
+        .iter()
+        .take(4)
+        .map(|m| m["exact_hz"].as_f64().unwrap())
+        .collect();
+    assert_row(
+        &exact,
+        &[8.64871, 25.0489, 51.1264, 75.0164],
+        1e-5,
+        "verify exact_hz",
+    );
+    for m in elastic.iter().take(4) {
+        let e = m["rel_error"].as_f64().unwrap();
+        assert!((0.0..1e-6).contains(&e), "N = M = 12 error {e}");
+    }
+    let table = stdout(&wingmodes(&[
+        "verify",
+        "models/naca_tn1747_swept.yaml",
+        "--case",
+        "cantilever",
+    ]));
+    assert!(table.contains("boundary determinant"), "{table}");
+    assert!(table.contains("7.91381"), "{table}");
+}
+
+#[test]
+fn verify_outside_exact_families_is_not_an_error() {
+    let o = wingmodes(&["verify", "models/transport_wing.yaml"]);
+    let out = stdout(&o);
+    assert!(out.contains("no exact solution applies"));
+    assert!(out.contains("wingmodes converge"));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&wingmodes(&[
+        "verify",
+        "models/transport_wing.yaml",
+        "--json",
+    ])))
+    .unwrap();
+    assert_eq!(v["exact"], false);
+    assert!(v["reason"].as_str().unwrap().contains("not uniform"));
+}
+
+#[test]
+fn converge_shows_monotone_rows_and_refuses_bad_term_counts() {
+    let out = stdout(&wingmodes(&[
+        "converge",
+        "models/naca_tn1747_swept.yaml",
+        "--max-terms",
+        "8",
+        "--json",
+    ]));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(
+        rows.iter()
+            .map(|r| r["terms"].as_u64().unwrap())
+            .collect::<Vec<_>>(),
+        [2, 4, 6, 8]
+    );
+    for w in rows.windows(2) {
+        let (a, b) = (w[0]["hz"].as_array().unwrap(), w[1]["hz"].as_array().unwrap());
+        assert_eq!(a.len(), 4);
+        for (x, y) in a.iter().zip(b) {
+            assert!(y.as_f64().unwrap() <= x.as_f64().unwrap());
+        }
+    }
+    assert_rel(
+        v["exact_hz"][0].as_f64().unwrap(),
+        8.64871,
+        1e-5,
+        "exact row",
+    );
+    fails(
+        &wingmodes(&[
+            "converge",
+            "models/naca_tn1747_swept.yaml",
+            "--max-terms",
+            "41",
+        ]),
+        &["--max-terms", "between 2 and 40"],
+    );
+    fails(
+        &wingmodes(&[
+            "converge",
+            "models/naca_tn1747_swept.yaml",
+            "--max-terms",
+            "1",
+        ]),
+        &["--max-terms"],
+    );
+}
