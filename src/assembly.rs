@@ -138,13 +138,52 @@ fn properties_at(stations: &[Station], rule: &Rule) -> Vec<Station> {
         .collect()
 }
 
-/// `Aᵀ diag(w) B`, the weighted Gram matrix of sampled functions.
-fn gram(a: &DMatrix<f64>, w: &[f64], b: &DMatrix<f64>) -> DMatrix<f64> {
-    let mut scaled = b.clone();
-    for (mut row, &wi) in scaled.row_iter_mut().zip(w) {
-        row *= wi;
+/// `Σ a_i b_i` with four partial sums, so the compiler can vectorize it (a single running sum
+/// is a chain of dependent additions).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
     }
-    a.tr_mul(&scaled)
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// Write the weighted Gram matrix `Aᵀ diag(w) B` of sampled functions into `out` at
+/// `(row, col)`, and its transpose at `(col, row)` (so `out` stays symmetric). Columns of the
+/// samples are contiguous, so every entry is one contiguous dot product; with `symmetric`
+/// (A = B) only the upper triangle is computed.
+fn add_gram(
+    out: &mut DMatrix<f64>,
+    (row, col): (usize, usize),
+    a: &DMatrix<f64>,
+    w: &[f64],
+    b: &DMatrix<f64>,
+    symmetric: bool,
+) {
+    let np = w.len();
+    let mut scaled = vec![0.0; np];
+    for i in 0..a.ncols() {
+        let ai = &a.as_slice()[i * np..(i + 1) * np];
+        for ((s, x), wi) in scaled.iter_mut().zip(ai).zip(w) {
+            *s = x * wi;
+        }
+        let start = if symmetric { i } else { 0 };
+        for j in start..b.ncols() {
+            let bj = &b.as_slice()[j * np..(j + 1) * np];
+            let v = dot(&scaled, bj);
+            out[(row + i, col + j)] = v;
+            out[(col + j, row + i)] = v;
+        }
+    }
 }
 
 /// Build `M` and `K` (METHOD.md, "Matrices"): the integrals
@@ -159,30 +198,23 @@ pub fn assemble(model: &Model, basis: &Basis, sampled: &Sampled, case: Case) -> 
     let weights = |f: &dyn Fn(&Station) -> f64, scale: f64| -> Vec<f64> {
         props.iter().zip(w).map(|(s, w)| w * f(s) * scale).collect()
     };
-    let m_yy = gram(&sampled.y, &weights(&|s| s.m, l), &sampled.y);
-    let m_yp = gram(&sampled.y, &weights(&|s| s.me, l), &sampled.phi);
-    let m_pp = gram(&sampled.phi, &weights(&|s| s.im, l), &sampled.phi);
-    let k_yy = gram(
-        &sampled.y_d2,
-        &weights(&|s| s.ei, 1.0 / l.powi(3)),
-        &sampled.y_d2,
-    );
-    let k_pp = gram(
-        &sampled.phi_d1,
-        &weights(&|s| s.gj, 1.0 / l),
-        &sampled.phi_d1,
-    );
-
     let n = layout.size();
-    let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+    let nd = layout.n_deflection();
     let mut m = DMatrix::zeros(n, n);
     let mut k = DMatrix::zeros(n, n);
-    m.view_mut((0, 0), (nd, nd)).copy_from(&m_yy);
-    m.view_mut((0, nd), (nd, nt)).copy_from(&m_yp);
-    m.view_mut((nd, 0), (nt, nd)).copy_from(&m_yp.transpose());
-    m.view_mut((nd, nd), (nt, nt)).copy_from(&m_pp);
-    k.view_mut((0, 0), (nd, nd)).copy_from(&k_yy);
-    k.view_mut((nd, nd), (nt, nt)).copy_from(&k_pp);
+    let (y, y2, p, p1) = (&sampled.y, &sampled.y_d2, &sampled.phi, &sampled.phi_d1);
+    add_gram(&mut m, (0, 0), y, &weights(&|s| s.m, l), y, true);
+    add_gram(&mut m, (0, nd), y, &weights(&|s| s.me, l), p, false);
+    add_gram(&mut m, (nd, nd), p, &weights(&|s| s.im, l), p, true);
+    add_gram(
+        &mut k,
+        (0, 0),
+        y2,
+        &weights(&|s| s.ei, 1.0 / l.powi(3)),
+        y2,
+        true,
+    );
+    add_gram(&mut k, (nd, nd), p1, &weights(&|s| s.gj, 1.0 / l), p1, true);
 
     add_fuselage(model, layout, &mut m);
     add_point_masses(model, basis, layout, &mut m);
@@ -192,21 +224,31 @@ pub fn assemble(model: &Model, basis: &Basis, sampled: &Sampled, case: Case) -> 
     System { layout, m, k }
 }
 
+/// A linear functional over `q` with few non-zero entries.
+type Sparse = Vec<(usize, f64)>;
+
 /// The root functionals `h = y(0)`, `θ = φ(0) cosΛ − y'(0) sinΛ`, `Φ = φ(0) sinΛ + y'(0) cosΛ`
-/// as vectors over `q` (METHOD.md, "Matrices", fuselage).
-pub fn root_functionals(model: &Model, layout: Layout) -> [DVector<f64>; 3] {
-    let n = layout.size();
+/// over `q` (METHOD.md, "Matrices", fuselage). They involve the rigid coordinates only, since
+/// every elastic function vanishes at the root with zero slope (the basis contract).
+pub fn root_functionals(model: &Model, layout: Layout) -> [Sparse; 3] {
     let (s, c) = model.sweep().sin_cos();
     let l = model.semispan;
-    let mut h = DVector::zeros(n);
-    h[Layout::A0] = 1.0;
-    let mut theta = DVector::zeros(n);
-    theta[layout.b0()] = c;
-    theta[Layout::A0_BAR] = -s / l;
-    let mut roll = DVector::zeros(n);
-    roll[layout.b0()] = s;
-    roll[Layout::A0_BAR] = c / l;
-    [h, theta, roll]
+    [
+        vec![(Layout::A0, 1.0)],
+        vec![(layout.b0(), c), (Layout::A0_BAR, -s / l)],
+        vec![(layout.b0(), s), (Layout::A0_BAR, c / l)],
+    ]
+}
+
+/// `A += s (u vᵀ + v uᵀ)/2` for sparse `u`, `v` (so `u = v` adds `s u uᵀ`).
+fn add_sym_outer(a: &mut DMatrix<f64>, u: &Sparse, v: &Sparse, s: f64) {
+    for &(i, ui) in u {
+        for &(j, vj) in v {
+            let x = 0.5 * s * ui * vj;
+            a[(i, j)] += x;
+            a[(j, i)] += x;
+        }
+    }
 }
 
 /// `M += mF hhᵀ + mF eF (hθᵀ + θhᵀ) + IFP θθᵀ + IFR ΦΦᵀ` (METHOD.md, "Matrices").
@@ -216,10 +258,10 @@ fn add_fuselage(model: &Model, layout: Layout, m: &mut DMatrix<f64>) {
         return;
     }
     let [h, theta, roll] = root_functionals(model, layout);
-    *m += &h * h.transpose() * f.mass;
-    *m += (&h * theta.transpose() + &theta * h.transpose()) * (f.mass * f.e);
-    *m += &theta * theta.transpose() * f.pitch_inertia;
-    *m += &roll * roll.transpose() * f.roll_inertia;
+    add_sym_outer(m, &h, &h, f.mass);
+    add_sym_outer(m, &h, &theta, 2.0 * f.mass * f.e);
+    add_sym_outer(m, &theta, &theta, f.pitch_inertia);
+    add_sym_outer(m, &roll, &roll, f.roll_inertia);
 }
 
 /// Each point mass: `M_yy += mc Y Yᵀ`, `M_yφ += mc ec Y Ψᵀ`, `M_φφ += Jc Ψ Ψᵀ` at ξc
@@ -253,8 +295,6 @@ fn add_suspension(model: &Model, layout: Layout, k: &mut DMatrix<f64>) {
     if s.stiffness == 0.0 {
         return;
     }
-    let mut g = DVector::zeros(layout.size());
-    g[Layout::A0] = 1.0;
-    g[layout.b0()] = s.e / model.sweep().cos();
-    *k += &g * g.transpose() * s.stiffness;
+    let g = vec![(Layout::A0, 1.0), (layout.b0(), s.e / model.sweep().cos())];
+    add_sym_outer(k, &g, &g, s.stiffness);
 }

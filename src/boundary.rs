@@ -19,14 +19,30 @@ const UNSWEPT: f64 = 1e-12;
 pub struct Reduction {
     /// `size(q) × size(r)`.
     pub t: DMatrix<f64>,
-    /// Free coordinate names, in column order ("a0", "a1", "b0+a0bar", ...).
+    /// Free coordinate names, in column order ("a0", "a1", "b0", ...).
     pub names: Vec<String>,
+    /// The columns of `T` as sparse lists `(row, value)`: each has one or two entries.
+    pub columns: Vec<Vec<(usize, f64)>>,
 }
 
 impl Reduction {
-    /// `Tᵀ A T`.
+    /// `Tᵀ A T` for symmetric `A`, using the sparsity of `T` (O(r²) instead of O(n² r)).
     pub fn reduce(&self, a: &DMatrix<f64>) -> DMatrix<f64> {
-        self.t.tr_mul(&(a * &self.t))
+        let r = self.columns.len();
+        let mut out = DMatrix::zeros(r, r);
+        for (j, cj) in self.columns.iter().enumerate() {
+            for (i, ci) in self.columns.iter().enumerate().take(j + 1) {
+                let mut v = 0.0;
+                for &(p, tp) in ci {
+                    for &(q, tq) in cj {
+                        v += tp * a[(p, q)] * tq;
+                    }
+                }
+                out[(i, j)] = v;
+                out[(j, i)] = v;
+            }
+        }
+        out
     }
 }
 
@@ -102,10 +118,8 @@ pub fn reduction(
             t[(i, j)] = v;
         }
     }
-    Ok(Reduction {
-        t,
-        names: cols.into_iter().map(|(n, _)| n).collect(),
-    })
+    let (names, columns) = cols.into_iter().unzip();
+    Ok(Reduction { t, names, columns })
 }
 
 /// The geometric root constraints of a case as rows over `(y(0), y'(0), φ(0))`, with `x`

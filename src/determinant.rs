@@ -10,7 +10,7 @@
 //!   `D(ω)/det(M_r) = det(I − T/ω²)` is an O(n) recurrence, and the signs of its pivots count
 //!   the roots below ω (Sturm sequence), so no root can hide between two sweep points.
 
-use nalgebra::{DMatrix, LU, SymmetricTridiagonal};
+use nalgebra::{DMatrix, SymmetricTridiagonal};
 
 use crate::eigen::Pencil;
 
@@ -71,26 +71,62 @@ impl SignedLog {
     }
 }
 
-/// `ln|det A|` and the sign of `det A` by LU with partial pivoting.
+/// `log10|det A|` and the sign of `det A` by LU with partial pivoting (the paper's Crout
+/// method up to ordering).
 pub fn lu_determinant(a: DMatrix<f64>) -> SignedLog {
     let n = a.nrows();
-    let lu = LU::new(a);
-    let mut sign: f64 = lu.p().determinant();
-    let u = lu.u();
-    let mut ln = 0.0;
-    for i in 0..n {
-        let d = u[(i, i)];
-        if d == 0.0 || !d.is_finite() {
+    let mut data = a.data.as_vec().clone();
+    lu_determinant_in_place(&mut data, n)
+}
+
+/// LU with partial pivoting of a column-major `n × n` matrix, overwriting it; returns the
+/// determinant. Only what the determinant needs is computed: columns left of the pivot are never
+/// touched again, and the inner loop runs down contiguous columns.
+pub fn lu_determinant_in_place(a: &mut [f64], n: usize) -> SignedLog {
+    let mut sign = 1.0;
+    let mut log10 = 0.0;
+    let mut prod = 1.0f64;
+    for k in 0..n {
+        let col = k * n;
+        let (mut p, mut big) = (k, a[col + k].abs());
+        for i in k + 1..n {
+            let v = a[col + i].abs();
+            if v > big {
+                p = i;
+                big = v;
+            }
+        }
+        if big == 0.0 || !big.is_finite() {
             return SignedLog::ZERO;
         }
-        if d < 0.0 {
+        if p != k {
             sign = -sign;
+            for j in k..n {
+                a.swap(j * n + k, j * n + p);
+            }
         }
-        ln += d.abs().ln();
+        let pivot = a[col + k];
+        prod *= pivot;
+        if !(1e-150..=1e150).contains(&prod.abs()) {
+            log10 += prod.abs().log10();
+            prod = prod.signum();
+        }
+        let inv = 1.0 / pivot;
+        for i in k + 1..n {
+            a[col + i] *= inv;
+        }
+        let (left, right) = a.split_at_mut((k + 1) * n);
+        let lcol = &left[col + k + 1..col + n];
+        for c in right.chunks_exact_mut(n) {
+            let akj = c[k];
+            for (x, l) in c[k + 1..].iter_mut().zip(lcol) {
+                *x -= l * akj;
+            }
+        }
     }
     SignedLog {
-        sign,
-        log10: ln / std::f64::consts::LN_10,
+        sign: sign * prod.signum(),
+        log10: log10 + prod.abs().log10(),
     }
 }
 
@@ -115,25 +151,33 @@ pub fn product_form(omega2: &[f64], omega: f64) -> SignedLog {
 /// The LU route: `det(M − K/ω²) / det(M)` factored afresh at every ω.
 #[derive(Debug, Clone)]
 pub struct LuRoute {
-    m: DMatrix<f64>,
-    k: DMatrix<f64>,
+    n: usize,
+    m: Vec<f64>,
+    k: Vec<f64>,
     log10_det_m: f64,
+    scratch: std::cell::RefCell<Vec<f64>>,
 }
 
 impl LuRoute {
     pub fn new(p: &Pencil) -> LuRoute {
+        let n = p.m.nrows();
         LuRoute {
-            m: p.m.clone(),
-            k: p.k.clone(),
+            n,
+            m: p.m.data.as_vec().clone(),
+            k: p.k.data.as_vec().clone(),
             log10_det_m: p.ln_det_m() / std::f64::consts::LN_10,
+            scratch: std::cell::RefCell::new(vec![0.0; n * n]),
         }
     }
 
     /// `D(ω)/det(M_r)`.
     pub fn normalized(&self, omega: f64) -> SignedLog {
-        let mut a = self.m.clone();
-        a.zip_apply(&self.k, |x, k| *x -= k / (omega * omega));
-        let d = lu_determinant(a);
+        let mut a = self.scratch.borrow_mut();
+        let s = 1.0 / (omega * omega);
+        for ((x, m), k) in a.iter_mut().zip(&self.m).zip(&self.k) {
+            *x = m - k * s;
+        }
+        let d = lu_determinant_in_place(&mut a, self.n);
         SignedLog {
             sign: d.sign,
             log10: d.log10 - self.log10_det_m,
@@ -153,7 +197,7 @@ pub struct TridiagonalRoute {
 
 impl TridiagonalRoute {
     pub fn new(p: &Pencil) -> TridiagonalRoute {
-        let c = p.standard_form();
+        let c = p.standard_form().clone();
         let n = c.nrows();
         let (diag, off) = if n == 1 {
             (vec![c[(0, 0)]], vec![])
@@ -179,32 +223,71 @@ impl TridiagonalRoute {
     /// `d_k = (t_kk − ω²) − e²_{k−1}/d_{k−1}`; `det(I − T/ω²) = Π d_k · (−1/ω²)ⁿ`, and the
     /// count of negative pivots is the number of eigenvalues of T below ω² (Sturm).
     pub fn evaluate(&self, omega: f64) -> (SignedLog, usize) {
-        let w2 = omega * omega;
-        let tiny = f64::EPSILON * self.bound.max(f64::MIN_POSITIVE);
-        let mut below = 0usize;
-        let mut log10 = 0.0;
-        let mut sign = 1.0;
-        let mut d_prev = 1.0;
+        self.evaluate_lanes([omega; 1])[0]
+    }
+
+    /// [`Self::evaluate`] at many ω: four at a time in interleaved lanes, so the latency of one
+    /// recurrence hides behind the others.
+    pub fn evaluate_many(&self, omegas: &[f64]) -> Vec<(SignedLog, usize)> {
+        let mut out = Vec::with_capacity(omegas.len());
+        let mut chunks = omegas.chunks_exact(4);
+        for c in &mut chunks {
+            out.extend(self.evaluate_lanes([c[0], c[1], c[2], c[3]]));
+        }
+        out.extend(chunks.remainder().iter().map(|&w| self.evaluate(w)));
+        out
+    }
+
+    /// The recurrence of [`Self::evaluate`] for `L` values of ω at once.
+    #[inline(always)]
+    fn evaluate_lanes<const L: usize>(&self, omega: [f64; L]) -> [(SignedLog, usize); L] {
+        // Three-term recurrence on the leading minors of (T − ω²I)/ω²:
+        // p_k = a_k p_{k−1} − (e²_{k−1}/ω⁴) p_{k−2}, with p_0 = 1; the pivots are
+        // d_k = p_k/p_{k−1}, so a sign change between p_{k−1} and p_k is a negative pivot.
+        // No division sits in the dependency chain; the pair (p_{k−1}, p_k) is rescaled by an
+        // exact power of two when it grows or shrinks too far.
+        const BIG: f64 = 1e150;
+        const SCALE: f64 = 1.0 / 1.2676506002282294e30; // 2^-100
+        const LOG10_2_100: f64 = 30.102_999_566_398_12; // log10(2^100)
+        let inv: [f64; L] = omega.map(|w| 1.0 / (w * w));
+        let inv2 = inv.map(|x| x * x);
+        let tiny = inv.map(|x| f64::EPSILON * (self.bound * x).max(f64::MIN_POSITIVE));
+        let mut below = [0usize; L];
+        let mut exp10 = [0.0f64; L];
+        let mut p_prev = [0.0f64; L];
+        let mut p = [1.0f64; L];
         for (i, &t) in self.diag.iter().enumerate() {
-            let mut d = t - w2;
-            if i > 0 {
-                d -= self.off2[i - 1] / d_prev;
+            let e2 = if i > 0 { self.off2[i - 1] } else { 0.0 };
+            for l in 0..L {
+                let mut next = (t * inv[l] - 1.0) * p[l] - e2 * inv2[l] * p_prev[l];
+                if next == 0.0 {
+                    // A zero pivot counts as negative (T − ω²I singular at rounding level).
+                    next = -tiny[l] * p[l];
+                }
+                below[l] += usize::from((next < 0.0) != (p[l] < 0.0));
+                p_prev[l] = p[l];
+                p[l] = next;
+                let mag = next.abs();
+                if !(1.0 / BIG..=BIG).contains(&mag) {
+                    let f = if mag > 1.0 { SCALE } else { 1.0 / SCALE };
+                    p[l] *= f;
+                    p_prev[l] *= f;
+                    exp10[l] += if mag > 1.0 { LOG10_2_100 } else { -LOG10_2_100 };
+                }
             }
-            if d == 0.0 {
-                d = -tiny;
-            }
-            if d < 0.0 {
-                below += 1;
-                sign = -sign;
-            }
-            log10 += (d.abs() / w2).log10();
-            d_prev = d;
         }
-        // (−1)ⁿ from (−1/ω²)ⁿ
-        if self.diag.len() % 2 == 1 {
-            sign = -sign;
-        }
-        (SignedLog { sign, log10 }, below)
+        // det(I − T/ω²) = (−1)ⁿ det((T − ω²I)/ω²) = (−1)ⁿ p_n
+        let odd = self.diag.len() % 2 == 1;
+        std::array::from_fn(|l| {
+            let sign = if odd { -p[l].signum() } else { p[l].signum() };
+            (
+                SignedLog {
+                    sign,
+                    log10: exp10[l] + p[l].abs().log10(),
+                },
+                below[l],
+            )
+        })
     }
 
     /// Number of roots below ω.
@@ -289,14 +372,17 @@ pub fn sweep(p: &Pencil, omega_max: f64, points: usize, method: Method) -> Sweep
         expected: 0,
         notes: Vec::new(),
     };
+    let grid: Vec<f64> = (1..=points)
+        .map(|i| omega_max * i as f64 / points as f64)
+        .collect();
+    let tri_values = tri.evaluate_many(&grid);
     let mut prev_w = w_start;
     let mut prev_count = rigid;
     let mut prev_val = start_val;
-    for i in 1..=points {
-        let w = omega_max * i as f64 / points as f64;
-        let (v, count) = match &lu {
-            Some(r) => (r.normalized(w), tri.count_below(w)),
-            None => tri.evaluate(w),
+    for (&w, &(tv, count)) in grid.iter().zip(&tri_values) {
+        let v = match &lu {
+            Some(r) => r.normalized(w),
+            None => tv,
         };
         let in_step = count.saturating_sub(prev_count);
         let sign_change = prev_val.sign * v.sign < 0.0;

@@ -25,10 +25,38 @@ pub struct Pencil {
     pub k: DMatrix<f64>,
     /// Cholesky factor of `m`.
     pub chol: Cholesky<f64, Dyn>,
-    /// Maps pencil coordinates back to the reduced coordinates `r` when condensed.
-    pub back: Option<DMatrix<f64>>,
+    /// Maps pencil coordinates back to the reduced coordinates `r` (the diagonal scaling, and
+    /// the static condensation when there was one).
+    pub back: DMatrix<f64>,
     /// Number of infinite roots removed by condensation.
     pub infinite: usize,
+    /// `L⁻¹`, the inverse of the Cholesky factor.
+    pub l_inv: DMatrix<f64>,
+    /// `C = L⁻¹ K L⁻ᵀ`, computed once.
+    c: DMatrix<f64>,
+}
+
+/// `C = L⁻¹ K L⁻ᵀ`, symmetrized against rounding.
+fn standard(l_inv: &DMatrix<f64>, k: &DMatrix<f64>) -> DMatrix<f64> {
+    let c = l_inv * k * l_inv.transpose();
+    (&c + c.transpose()) * 0.5
+}
+
+/// Inverse of a lower-triangular matrix by forward substitution, column by column.
+fn lower_inverse(l: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = l.nrows();
+    let mut x = DMatrix::zeros(n, n);
+    for j in 0..n {
+        x[(j, j)] = 1.0 / l[(j, j)];
+        for i in j + 1..n {
+            let mut s = 0.0;
+            for k in j..i {
+                s += l[(i, k)] * x[(k, j)];
+            }
+            x[(i, j)] = -s / l[(i, i)];
+        }
+    }
+    x
 }
 
 /// Eigenvalues in ascending order with their vectors (columns, over the reduced coordinates `r`,
@@ -41,7 +69,10 @@ pub struct Eigen {
 }
 
 impl Pencil {
-    /// Prepare `(M_r, K_r)`; condense massless directions when `M_r` is singular.
+    /// Prepare `(M_r, K_r)`: scale symmetrically to a unit mass diagonal (`S M S`, `S K S`, which
+    /// changes neither the roots nor `D(ω)/det(M_r)` but keeps coordinates of different units —
+    /// deflection and twist — from costing digits), then factor; condense massless directions
+    /// when `M_r` is singular.
     pub fn new(m_r: DMatrix<f64>, k_r: DMatrix<f64>) -> Result<Pencil, SolveError> {
         let n = m_r.nrows();
         let scale = (0..n).map(|i| m_r[(i, i)].abs()).fold(0.0, f64::max);
@@ -50,22 +81,41 @@ impl Pencil {
                 "no mass acts on the kept coordinates: the mass matrix is zero".into(),
             ));
         }
+        let s: Vec<f64> = (0..n)
+            .map(|i| {
+                let d = m_r[(i, i)];
+                if d > SINGULAR_PIVOT * scale {
+                    1.0 / d.sqrt()
+                } else {
+                    1.0 / scale.sqrt()
+                }
+            })
+            .collect();
+        let m_r = DMatrix::from_fn(n, n, |i, j| s[i] * m_r[(i, j)] * s[j]);
+        let k_r = DMatrix::from_fn(n, n, |i, j| s[i] * k_r[(i, j)] * s[j]);
+        let s_diag = DMatrix::from_diagonal(&DVector::from_vec(s));
         if let Some(chol) = Cholesky::new(m_r.clone()) {
             let l = chol.l_dirty();
             let min_pivot = (0..n)
                 .map(|i| l[(i, i)] * l[(i, i)])
                 .fold(f64::MAX, f64::min);
-            if min_pivot > SINGULAR_PIVOT * scale {
+            if min_pivot > SINGULAR_PIVOT {
+                let l_inv = lower_inverse(&chol.l());
+                let c = standard(&l_inv, &k_r);
                 return Ok(Pencil {
                     m: m_r,
                     k: k_r,
                     chol,
-                    back: None,
+                    back: s_diag,
                     infinite: 0,
+                    l_inv,
+                    c,
                 });
             }
         }
-        Pencil::condensed(m_r, k_r, scale)
+        let mut p = Pencil::condensed(m_r, k_r, 1.0)?;
+        p.back = s_diag * p.back;
+        Ok(p)
     }
 
     fn condensed(m_r: DMatrix<f64>, k_r: DMatrix<f64>, scale: f64) -> Result<Pencil, SolveError> {
@@ -113,12 +163,16 @@ impl Pencil {
         let chol = Cholesky::new(m.clone()).ok_or_else(|| {
             SolveError::Numerical("condensed mass matrix is not positive definite".into())
         })?;
+        let l_inv = lower_inverse(&chol.l());
+        let c = standard(&l_inv, &k);
         Ok(Pencil {
             m,
             k,
             chol,
-            back: Some(back),
+            back,
             infinite: massless.len(),
+            l_inv,
+            c,
         })
     }
 
@@ -132,16 +186,8 @@ impl Pencil {
     }
 
     /// `C = L⁻¹ K L⁻ᵀ`, symmetric, with the same eigenvalues ω² as the pencil.
-    pub fn standard_form(&self) -> DMatrix<f64> {
-        let l = self.chol.l();
-        let mut x = self.k.clone();
-        // X = L⁻¹ K, then C = (L⁻¹ Xᵀ) = L⁻¹ K L⁻ᵀ.
-        if !l.solve_lower_triangular_mut(&mut x) {
-            return self.k.clone();
-        }
-        let mut c = x.transpose();
-        l.solve_lower_triangular_mut(&mut c);
-        (&c + c.transpose()) * 0.5
+    pub fn standard_form(&self) -> &DMatrix<f64> {
+        &self.c
     }
 
     /// `ln det M` from the Cholesky factor.
@@ -152,21 +198,17 @@ impl Pencil {
 
     /// All eigenpairs, ascending, vectors over the reduced coordinates and mass-normalized.
     pub fn eigen(&self) -> Result<Eigen, SolveError> {
-        let c = self.standard_form();
-        let se = SymmetricEigen::try_new(c, f64::EPSILON, 10_000).ok_or_else(|| {
-            SolveError::Numerical("the symmetric eigensolver did not converge".into())
-        })?;
+        let se =
+            SymmetricEigen::try_new(self.c.clone(), f64::EPSILON, 10_000).ok_or_else(|| {
+                SolveError::Numerical("the symmetric eigensolver did not converge".into())
+            })?;
         let mut order: Vec<usize> = (0..se.eigenvalues.len()).collect();
         order.sort_by(|&a, &b| se.eigenvalues[a].total_cmp(&se.eigenvalues[b]));
         let lmax = se.eigenvalues.iter().cloned().fold(0.0, f64::max);
         let z = se.eigenvectors.select_columns(&order);
         // r = L⁻ᵀ z
-        let mut x = z;
-        self.chol.l().tr_solve_lower_triangular_mut(&mut x);
-        let vectors = match &self.back {
-            Some(b) => b * x,
-            None => x,
-        };
+        let x = self.l_inv.tr_mul(&z);
+        let vectors = &self.back * x;
         let mut omega2 = Vec::with_capacity(order.len());
         let mut rigid = Vec::with_capacity(order.len());
         for &i in &order {

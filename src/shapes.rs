@@ -47,25 +47,44 @@ pub fn mode_shape(basis: &Basis, layout: Layout, q: &DVector<f64>, points: usize
     s
 }
 
+/// The tip values of every deflection and twist function, `(Y(1), Ψ(1))`: computed once per
+/// basis, they give each mode's tip deflection and twist as dot products.
+pub fn tip_rows(basis: &Basis, layout: Layout) -> (DVector<f64>, DVector<f64>) {
+    let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+    let mut yr = vec![Jet::default(); nd];
+    let mut pr = vec![Jet::default(); nt];
+    basis.deflection_row(1.0, &mut yr);
+    basis.twist_row(1.0, &mut pr);
+    (
+        DVector::from_iterator(nd, yr.iter().map(|j| j.v)),
+        DVector::from_iterator(nt, pr.iter().map(|j| j.v)),
+    )
+}
+
 /// Choose the sign of a mode so that its dominant field (bending when `bending_fraction ≥ ½`)
-/// is positive at the tip, or at its largest value where the tip is a node.
+/// is positive at the tip, or at its largest value where the tip is a node. `tips` comes from
+/// [`tip_rows`].
 pub fn fix_sign(
     basis: &Basis,
     layout: Layout,
+    tips: &(DVector<f64>, DVector<f64>),
     q: DVector<f64>,
     bending_fraction: f64,
 ) -> DVector<f64> {
-    let s = mode_shape(basis, layout, &q, 41);
-    let v = if bending_fraction >= 0.5 {
-        &s.y
+    let nd = layout.n_deflection();
+    let bending = bending_fraction >= 0.5;
+    let tip = if bending {
+        tips.0.dot(&q.rows(0, nd))
     } else {
-        &s.phi
+        tips.1.dot(&q.rows(nd, layout.n_twist()))
     };
-    let max = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let tip = *v.last().unwrap_or(&0.0);
-    let reference = if tip.abs() > 1e-6 * max {
+    // The tip is a node only by accident; then look along the span (rare, so sampling is fine).
+    let scale = q.amax();
+    let reference = if tip.abs() > 1e-9 * scale {
         tip
     } else {
+        let s = mode_shape(basis, layout, &q, 41);
+        let v = if bending { &s.y } else { &s.phi };
         v.iter()
             .cloned()
             .fold(0.0, |m: f64, x| if x.abs() > m.abs() { x } else { m })

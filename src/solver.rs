@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use crate::assembly::{Layout, Sampled, System, assemble};
 use crate::basis::Basis;
@@ -190,20 +190,25 @@ impl Solver {
         )?;
         let pencil = Pencil::new(red.reduce(&system.m), red.reduce(&system.k))?;
         let eig = pencil.eigen()?;
+        let tips = shapes::tip_rows(&basis, system.layout);
+        let q_all = &red.t * &eig.vectors;
+        let fractions = bending_fractions(&system, &q_all, &eig.rigid);
         let modes = eig
             .omega2
             .iter()
             .enumerate()
-            .map(|(i, &w2)| {
-                let q = &red.t * eig.vectors.column(i);
-                let bending_fraction = bending_fraction(&system, &q, eig.rigid[i]);
-                Mode {
-                    n: i + 1,
-                    omega: w2.sqrt(),
-                    rigid: eig.rigid[i],
-                    q: shapes::fix_sign(&basis, system.layout, q, bending_fraction),
-                    bending_fraction,
-                }
+            .map(|(i, &w2)| Mode {
+                n: i + 1,
+                omega: w2.sqrt(),
+                rigid: eig.rigid[i],
+                q: shapes::fix_sign(
+                    &basis,
+                    system.layout,
+                    &tips,
+                    q_all.column(i).into_owned(),
+                    fractions[i],
+                ),
+                bending_fraction: fractions[i],
             })
             .collect();
         Ok(Solution {
@@ -222,23 +227,34 @@ pub fn solve(model: &Model, analysis: &Analysis) -> Result<Solution, SolveError>
     Solver::new().solve(model, analysis)
 }
 
-/// Share of bending in the wing strain energy `½∫EI y''²` vs `½∫GJ φ'²`; the rigid coordinates
-/// carry no strain (and the spring, which acts on a0 and b0 only, is left out). Rigid-body modes
-/// use the kinetic energy of the deflection and twist blocks instead.
-fn bending_fraction(sys: &System, q: &DVector<f64>, rigid: bool) -> f64 {
+/// Share of bending in the wing strain energy `½∫EI y''²` vs `½∫GJ φ'²` for every mode (the
+/// columns of `q`); the rigid coordinates carry no strain (and the spring, which acts on a0 and
+/// b0 only, is left out). Rigid-body modes use the kinetic energy of the deflection and twist
+/// blocks instead.
+fn bending_fractions(sys: &System, q: &DMatrix<f64>, rigid: &[bool]) -> Vec<f64> {
     let l = sys.layout;
     let (nd, nt) = (l.n_deflection(), l.n_twist());
-    let quad = |a: &nalgebra::DMatrix<f64>, start: usize, len: usize| {
-        let v = q.rows(start, len);
-        let blk = a.view((start, start), (len, len));
-        (v.transpose() * blk * v)[(0, 0)]
+    // Per-column quadratic forms qᵀ A q over one diagonal block.
+    let energy = |a: &DMatrix<f64>, start: usize, len: usize| -> Vec<f64> {
+        let qb = q.rows(start, len);
+        let aq = a.view((start, start), (len, len)) * qb;
+        (0..q.ncols())
+            .map(|j| qb.column(j).dot(&aq.column(j)))
+            .collect()
     };
-    let ub = quad(&sys.k, 2, nd - 2);
-    let ut = quad(&sys.k, nd + 1, nt - 1);
-    let (b, t) = if !rigid && ub + ut > 0.0 {
-        (ub, ut)
-    } else {
-        (quad(&sys.m, 0, nd), quad(&sys.m, nd, nt))
-    };
-    if b + t > 0.0 { b / (b + t) } else { 0.5 }
+    let ub = energy(&sys.k, 2, nd - 2);
+    let ut = energy(&sys.k, nd + 1, nt - 1);
+    let kinetic = rigid
+        .iter()
+        .any(|&r| r)
+        .then(|| (energy(&sys.m, 0, nd), energy(&sys.m, nd, nt)));
+    (0..q.ncols())
+        .map(|j| {
+            let (b, t) = match &kinetic {
+                Some((tb, tt)) if rigid[j] => (tb[j], tt[j]),
+                _ => (ub[j], ut[j]),
+            };
+            if b + t > 0.0 { b / (b + t) } else { 0.5 }
+        })
+        .collect()
 }

@@ -349,7 +349,10 @@ fn converge_shows_monotone_rows_and_refuses_bad_term_counts() {
         [2, 4, 6, 8]
     );
     for w in rows.windows(2) {
-        let (a, b) = (w[0]["hz"].as_array().unwrap(), w[1]["hz"].as_array().unwrap());
+        let (a, b) = (
+            w[0]["hz"].as_array().unwrap(),
+            w[1]["hz"].as_array().unwrap(),
+        );
         assert_eq!(a.len(), 4);
         for (x, y) in a.iter().zip(b) {
             assert!(y.as_f64().unwrap() <= x.as_f64().unwrap());

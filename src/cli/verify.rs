@@ -23,7 +23,7 @@ struct Paired {
 fn compare(l: &Loaded, sol: &Solution) -> Result<Paired, String> {
     let wing = UniformWing::from_model(&l.model)?;
     let ritz: Vec<f64> = sol.elastic().take(COMPARED).map(|m| m.omega).collect();
-    let c = exact::compare(&wing, l.analysis.case, l.analysis.coupling, &ritz, 4000, 2)?;
+    let c = exact::compare(&wing, l.analysis.case, l.analysis.coupling, &ritz, 1000, 3)?;
     let mut it = c.exact.into_iter();
     let exact = sol
         .modes
