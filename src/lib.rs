@@ -22,6 +22,7 @@
 //! | [`solver`] | one call from a model to its modes |
 //! | [`exact`] | closed-form references (uniform beams, appendix C, mass-coupled cantilever) |
 //! | [`convergence`] | frequencies as terms are added |
+//! | `tui` | the workbench (feature `tui`, on by default) |
 
 pub mod assembly;
 pub mod basis;
@@ -35,6 +36,8 @@ pub mod model;
 pub mod quadrature;
 pub mod shapes;
 pub mod solver;
+#[cfg(feature = "tui")]
+pub mod tui;
 
 pub use error::{FieldError, LoadError, SolveError};
 pub use model::{Case, Coupling, Model};

@@ -370,14 +370,17 @@ impl Model {
         if self.semispan <= 0.0 {
             return Err(FieldError::new(
                 "semispan",
-                format!("must be > 0 (got {})", self.semispan),
+                format!("must be > 0 (got {})", num(self.semispan)),
             ));
         }
         finite("sweep_deg", self.sweep_deg)?;
         if self.sweep_deg.abs() >= 90.0 {
             return Err(FieldError::new(
                 "sweep_deg",
-                format!("|sweep| must be below 90 degrees (got {})", self.sweep_deg),
+                format!(
+                    "|sweep| must be below 90 degrees (got {})",
+                    num(self.sweep_deg)
+                ),
             ));
         }
         validate_stations(&self.stations)?;
@@ -390,7 +393,7 @@ impl Model {
         if self.suspension.stiffness < 0.0 {
             return Err(FieldError::new(
                 "suspension.stiffness",
-                format!("must be >= 0 (got {})", self.suspension.stiffness),
+                format!("must be >= 0 (got {})", num(self.suspension.stiffness)),
             ));
         }
         self.validate_analysis()?;
@@ -413,7 +416,10 @@ impl Model {
         ] {
             finite(name, v)?;
             if name != "fuselage.e" && v < 0.0 {
-                return Err(FieldError::new(name, format!("must be >= 0 (got {v})")));
+                return Err(FieldError::new(
+                    name,
+                    format!("must be >= 0 (got {})", num(v)),
+                ));
             }
         }
         let min_pitch = f.mass * f.e * f.e;
@@ -421,8 +427,9 @@ impl Model {
             return Err(FieldError::new(
                 "fuselage.pitch_inertia",
                 format!(
-                    "must be at least mass*e^2 = {min_pitch} (inertia about the root point contains the offset of the mass centre; got {})",
-                    f.pitch_inertia
+                    "must be at least mass*e^2 = {} (inertia about the root point contains the offset of the mass centre; got {})",
+                    num(min_pitch),
+                    num(f.pitch_inertia)
                 ),
             ));
         }
@@ -598,38 +605,38 @@ fn validate_stations(st: &[Station]) -> Result<(), FieldError> {
         if s.m < 0.0 {
             return Err(FieldError::new(
                 f("m"),
-                format!("must be >= 0 (got {})", s.m),
+                format!("must be >= 0 (got {})", num(s.m)),
             ));
         }
         if s.im < 0.0 {
             return Err(FieldError::new(
                 f("Im"),
-                format!("must be >= 0 (got {})", s.im),
+                format!("must be >= 0 (got {})", num(s.im)),
             ));
         }
         if s.ei <= 0.0 {
             return Err(FieldError::new(
                 f("EI"),
-                format!("must be > 0 (got {})", s.ei),
+                format!("must be > 0 (got {})", num(s.ei)),
             ));
         }
         if s.gj <= 0.0 {
             return Err(FieldError::new(
                 f("GJ"),
-                format!("must be > 0 (got {})", s.gj),
+                format!("must be > 0 (got {})", num(s.gj)),
             ));
         }
         if s.m == 0.0 {
             if s.me != 0.0 {
                 return Err(FieldError::new(
                     f("me"),
-                    format!("must be 0 where m = 0 (got {})", s.me),
+                    format!("must be 0 where m = 0 (got {})", num(s.me)),
                 ));
             }
             if s.im != 0.0 {
                 return Err(FieldError::new(
                     f("Im"),
-                    format!("must be 0 where m = 0 (got {})", s.im),
+                    format!("must be 0 where m = 0 (got {})", num(s.im)),
                 ));
             }
         } else {
@@ -638,8 +645,9 @@ fn validate_stations(st: &[Station]) -> Result<(), FieldError> {
                 return Err(FieldError::new(
                     f("Im"),
                     format!(
-                        "must be at least me^2/m = {min_im} (the mass centre lies outside its own inertia; got {})",
-                        s.im
+                        "must be at least me^2/m = {} (the mass centre lies outside its own inertia; got {})",
+                        num(min_im),
+                        num(s.im)
                     ),
                 ));
             }
@@ -648,14 +656,17 @@ fn validate_stations(st: &[Station]) -> Result<(), FieldError> {
     if st[0].x != 0.0 {
         return Err(FieldError::new(
             "stations[0].x",
-            format!("the first station must be at x = 0 (got {})", st[0].x),
+            format!("the first station must be at x = 0 (got {})", num(st[0].x)),
         ));
     }
     let last = st.len() - 1;
     if st[last].x != 1.0 {
         return Err(FieldError::new(
             format!("stations[{last}].x"),
-            format!("the last station must be at x = 1 (got {})", st[last].x),
+            format!(
+                "the last station must be at x = 1 (got {})",
+                num(st[last].x)
+            ),
         ));
     }
     for i in 1..st.len() {
@@ -690,19 +701,19 @@ fn validate_point_mass(i: usize, p: &PointMass) -> Result<(), FieldError> {
     if !(0.0..=1.0).contains(&p.x) {
         return Err(FieldError::new(
             f("x"),
-            format!("must lie in 0..1 (got {})", p.x),
+            format!("must lie in 0..1 (got {})", num(p.x)),
         ));
     }
     if p.mass < 0.0 {
         return Err(FieldError::new(
             f("mass"),
-            format!("must be >= 0 (got {})", p.mass),
+            format!("must be >= 0 (got {})", num(p.mass)),
         ));
     }
     if p.im < 0.0 {
         return Err(FieldError::new(
             f("Im"),
-            format!("must be >= 0 (got {})", p.im),
+            format!("must be >= 0 (got {})", num(p.im)),
         ));
     }
     if p.mass == 0.0 {
@@ -718,8 +729,9 @@ fn validate_point_mass(i: usize, p: &PointMass) -> Result<(), FieldError> {
             return Err(FieldError::new(
                 f("Im"),
                 format!(
-                    "must be at least me^2/mass = {min_im} (Im is about the EA and contains mass*e^2; got {})",
-                    p.im
+                    "must be at least me^2/mass = {} (Im is about the EA and contains mass*e^2; got {})",
+                    num(min_im),
+                    num(p.im)
                 ),
             ));
         }

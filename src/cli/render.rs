@@ -1,4 +1,30 @@
+//! `wingmodes render`: replay keys headlessly and print the final frame as plain text.
+
+use wingmodes::tui::keys;
+use wingmodes::tui::render::{buffer_text, frame, replay};
+
 use crate::RenderArgs;
-pub fn run(_a: &RenderArgs) -> Result<(), String> {
-    Err("render: not built yet".into())
+
+/// Parse "WxH".
+fn size(text: &str) -> Result<(u16, u16), String> {
+    let bad = || format!("--size: expected WxH such as 120x40 (got '{text}')");
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u16 = w.trim().parse().map_err(|_| bad())?;
+    let h: u16 = h.trim().parse().map_err(|_| bad())?;
+    if w == 0 || h == 0 || w > 1000 || h > 1000 {
+        return Err(format!(
+            "--size: width and height must be 1..1000 (got {w}x{h})"
+        ));
+    }
+    Ok((w, h))
+}
+
+pub fn run(args: &RenderArgs) -> Result<(), String> {
+    let (w, h) = size(&args.size)?;
+    let keys = keys::parse(&args.keys)?;
+    let mut app = super::workbench::open(Some(&args.model))?;
+    app.ascii = args.ascii;
+    app.color = false;
+    replay(&mut app, &keys);
+    super::emit(&buffer_text(&frame(&app, w, h)))
 }

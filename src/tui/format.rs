@@ -1,0 +1,61 @@
+//! Compact number formats for the tables.
+
+/// Engineering notation with 4 significant figures: the exponent is a multiple of 3 and the
+/// mantissa lies in 1..1000 ("8.000e9", "25.00e-3", "16.00", "-70.00", "400.0e3", "0").
+pub fn eng(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let mut exp3 = (v.abs().log10() / 3.0).floor() as i32 * 3;
+    let mut mant = v / 10f64.powi(exp3);
+    // Rounding to 4 figures may carry into the next power of 1000.
+    let decimals = |m: f64| 3 - (m.abs().log10().floor() as i32).clamp(0, 2);
+    let mut text = format!("{:.*}", decimals(mant) as usize, mant);
+    if text.trim_start_matches('-').starts_with("1000") {
+        exp3 += 3;
+        mant /= 1000.0;
+        text = format!("{:.*}", decimals(mant) as usize, mant);
+    }
+    if exp3 == 0 {
+        text
+    } else {
+        format!("{text}e{exp3}")
+    }
+}
+
+/// A frequency with 4 significant figures, plain notation ("8.649", "125.0", "1234").
+pub fn freq(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-3..6).contains(&mag) {
+        return format!("{v:.3e}");
+    }
+    let decimals = (3 - mag).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn engineering_keeps_four_figures() {
+        assert_eq!(eng(8.0e9), "8.000e9");
+        assert_eq!(eng(0.025), "25.00e-3");
+        assert_eq!(eng(16.0), "16.00");
+        assert_eq!(eng(-70.0), "-70.00");
+        assert_eq!(eng(4.0e5), "400.0e3");
+        assert_eq!(eng(999.96), "1.000e3");
+        assert_eq!(eng(1.0), "1.000");
+        assert_eq!(eng(0.0), "0");
+        assert_eq!(eng(6.136e8), "613.6e6");
+        assert_eq!(freq(8.648711), "8.649");
+        assert_eq!(freq(125.0097), "125.0");
+        assert_eq!(freq(2837.11), "2837");
+    }
+}

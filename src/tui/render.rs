@@ -1,0 +1,56 @@
+//! Frames drawn into a test backend, as plain text: for `wingmodes render`, docs and snapshot
+//! tests. Replaying keys here never saves and never touches the terminal.
+
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::crossterm::event::KeyEvent;
+
+use crate::tui::action::action_for;
+use crate::tui::app::{App, Effect, update};
+use crate::tui::view;
+
+/// Draw the app into a `width × height` buffer.
+pub fn frame(app: &App, width: u16, height: u16) -> Buffer {
+    let mut terminal = match Terminal::new(TestBackend::new(width, height)) {
+        Ok(t) => t,
+        Err(e) => match e {},
+    };
+    // Drawing into a test backend cannot fail.
+    let _ = terminal.draw(|f| view::draw(f, app));
+    terminal.backend().buffer().clone()
+}
+
+/// The buffer's text, one line per row, trailing blanks trimmed.
+pub fn buffer_text(buf: &Buffer) -> String {
+    let area = buf.area;
+    let mut out = String::new();
+    for y in area.top()..area.bottom() {
+        let mut line = String::new();
+        for x in area.left()..area.right() {
+            line.push_str(buf[(x, y)].symbol());
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+/// Apply keys as a user would. A save is not carried out (the status bar says so); a quit ends
+/// the replay. Returns whether the replay reached a quit.
+pub fn replay(app: &mut App, keys: &[KeyEvent]) -> bool {
+    for &key in keys {
+        let Some(action) = action_for(app, key) else {
+            continue;
+        };
+        match update(app, action) {
+            Effect::None => {}
+            Effect::Save(path) => app.note(format!(
+                "render never writes files: not saved to {}",
+                path.display()
+            )),
+            Effect::Quit => return true,
+        }
+    }
+    false
+}

@@ -1,0 +1,82 @@
+//! The status bar: file, modified marker, analysis, the last message (or the open prompt),
+//! and the help hint.
+
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Position, Rect};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Paragraph;
+
+use super::Theme;
+use crate::model::Station;
+use crate::tui::app::{App, EditTarget, InputMode};
+
+/// Two lines: the message (or open prompt) across the full width, then file, analysis and the
+/// help hint.
+pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    let [msg, bar] = Layout::vertical([Constraint::Length(1), Constraint::Length(1)]).areas(area);
+    let a = &app.analysis;
+    let left = format!(
+        " {}{} | {} {} N={} M={}",
+        app.name,
+        if app.modified() { " [+] modified" } else { "" },
+        a.case,
+        a.coupling,
+        a.bending_modes,
+        a.torsion_modes
+    );
+    let hint = " ? help ";
+    let [l, r] =
+        Layout::horizontal([Constraint::Min(1), Constraint::Length(hint.len() as u16)]).areas(bar);
+    f.render_widget(Paragraph::new(left).style(theme.header()), l);
+    f.render_widget(Paragraph::new(hint).style(theme.cursor()), r);
+    match &app.mode {
+        InputMode::Edit { target, input } => {
+            let label = match *target {
+                EditTarget::Station { row, col } => {
+                    format!(" edit stations[{row}].{} = ", Station::FIELDS[col])
+                }
+                EditTarget::Air(fld) => format!(" edit {} = ", fld.label(&app.model)),
+            };
+            prompt(f, msg, &label, input, "   (Enter accept, Esc cancel)");
+        }
+        InputMode::SaveAs { input } => {
+            prompt(f, msg, " save as: ", input, "   (Enter save, Esc cancel)");
+        }
+        InputMode::ConfirmQuit => {
+            let t = " unsaved changes: y quit without saving, s save and quit, n stay";
+            f.render_widget(Paragraph::new(t).style(theme.error()), msg);
+        }
+        _ => {
+            let (text, style) = match (&app.message, &app.solve_error) {
+                (Some(m), _) if m.error => (format!(" ! {}", m.text), theme.error()),
+                (_, Some(e)) => (
+                    format!(" ! cannot solve: {e} (showing the last good solution)"),
+                    theme.error(),
+                ),
+                (Some(m), None) => (format!(" {}", m.text), Default::default()),
+                (None, None) => (
+                    " Tab panel  Enter edit  +/- scale  c case  K coupling  [ ] { } terms  b baseline  u undo  s save  q quit"
+                        .to_string(),
+                    theme.dim(),
+                ),
+            };
+            f.render_widget(Paragraph::new(text).style(style), msg);
+        }
+    }
+}
+
+fn prompt(f: &mut Frame, area: Rect, label: &str, input: &tui_input::Input, tail: &str) {
+    let width = area.width.saturating_sub(label.chars().count() as u16 + 1) as usize;
+    let scroll = input.visual_scroll(width);
+    let line = Line::from(vec![
+        Span::raw(label.to_string()),
+        Span::raw(input.value().chars().skip(scroll).collect::<String>()),
+        Span::raw(tail.to_string()),
+    ]);
+    f.render_widget(Paragraph::new(line), area);
+    let x = area.x + label.chars().count() as u16 + (input.visual_cursor() - scroll) as u16;
+    f.set_cursor_position(Position::new(
+        x.min(area.x + area.width.saturating_sub(1)),
+        area.y,
+    ));
+}

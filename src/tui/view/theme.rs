@@ -1,0 +1,137 @@
+//! Styles and glyphs. With `NO_COLOR` (or colour off) every distinction is also carried by a
+//! glyph or by reverse video; `--ascii` swaps box drawing and Braille for plain ASCII.
+
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::symbols::{border, marker::Marker};
+use ratatui::text::Line;
+use ratatui::widgets::{Block, Borders};
+
+/// ASCII borders for terminals without box drawing.
+const ASCII_BORDER: border::Set = border::Set {
+    top_left: "+",
+    top_right: "+",
+    bottom_left: "+",
+    bottom_right: "+",
+    vertical_left: "|",
+    vertical_right: "|",
+    horizontal_top: "-",
+    horizontal_bottom: "-",
+};
+
+#[derive(Debug, Clone, Copy)]
+pub struct Theme {
+    pub color: bool,
+    pub ascii: bool,
+}
+
+impl Theme {
+    pub fn new(color: bool, ascii: bool) -> Theme {
+        Theme { color, ascii }
+    }
+
+    fn fg(&self, c: Color) -> Style {
+        if self.color {
+            Style::default().fg(c)
+        } else {
+            Style::default()
+        }
+    }
+
+    /// A bordered panel; the focused one has a bold title marked with `*`.
+    pub fn block<'a>(&self, title: impl Into<String>, focused: bool) -> Block<'a> {
+        let title: String = title.into();
+        let (title, style) = if focused {
+            (
+                format!(" *{title}* "),
+                self.fg(Color::Yellow).add_modifier(Modifier::BOLD),
+            )
+        } else {
+            (format!(" {title} "), Style::default())
+        };
+        let b = Block::default()
+            .borders(Borders::ALL)
+            .title(Line::styled(title, style))
+            .border_style(if focused {
+                self.fg(Color::Yellow)
+            } else {
+                Style::default()
+            });
+        if self.ascii {
+            b.border_set(ASCII_BORDER)
+        } else {
+            b
+        }
+    }
+
+    /// The cell or row under the cursor.
+    pub fn cursor(&self) -> Style {
+        Style::default().add_modifier(Modifier::REVERSED)
+    }
+
+    pub fn header(&self) -> Style {
+        Style::default().add_modifier(Modifier::BOLD)
+    }
+
+    pub fn error(&self) -> Style {
+        self.fg(Color::Red).add_modifier(Modifier::BOLD)
+    }
+
+    pub fn dim(&self) -> Style {
+        self.fg(Color::DarkGray)
+    }
+
+    pub fn curve(&self) -> Color {
+        if self.color {
+            Color::Cyan
+        } else {
+            Color::Reset
+        }
+    }
+
+    pub fn second_curve(&self) -> Color {
+        if self.color {
+            Color::Magenta
+        } else {
+            Color::Reset
+        }
+    }
+
+    pub fn marker_color(&self, selected: bool) -> Color {
+        match (self.color, selected) {
+            (false, _) => Color::Reset,
+            (true, true) => Color::Yellow,
+            (true, false) => Color::DarkGray,
+        }
+    }
+
+    /// The canvas marker: Braille dots, or `*` in ASCII mode.
+    pub fn marker(&self) -> Marker {
+        if self.ascii {
+            Marker::Custom('*')
+        } else {
+            Marker::Braille
+        }
+    }
+
+    /// Glyph for samples of the second curve of the mode shape chart.
+    pub fn twist_glyph(&self) -> &'static str {
+        if self.ascii { "o" } else { "·" }
+    }
+
+    /// Glyph for a node of the bending curve.
+    pub fn node_glyph(&self) -> &'static str {
+        if self.ascii { "x" } else { "◆" }
+    }
+
+    pub fn phi(&self) -> &'static str {
+        if self.ascii { "phi" } else { "φ" }
+    }
+
+    pub fn omega(&self) -> &'static str {
+        if self.ascii { "w" } else { "ω" }
+    }
+
+    pub fn delta(&self) -> &'static str {
+        if self.ascii { "d%" } else { "Δ%" }
+    }
+}
