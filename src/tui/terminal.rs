@@ -14,7 +14,14 @@ use crate::tui::view;
 
 /// Run the workbench until the user quits.
 pub fn run(mut app: App) -> io::Result<()> {
-    let mut terminal = ratatui::try_init()?;
+    let mut terminal = match ratatui::try_init() {
+        Ok(t) => t,
+        Err(e) => {
+            // Raw mode may be on even though the alternate screen failed.
+            let _ = ratatui::try_restore();
+            return Err(e);
+        }
+    };
     // A pseudo-terminal with no size reports 0×0: fall back to 80×24.
     if terminal
         .size()

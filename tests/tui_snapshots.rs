@@ -1,0 +1,117 @@
+//! Snapshots of rendered frames (ratatui `TestBackend`, text only), committed under
+//! `tests/snapshots/`, plus style checks where text cannot show the difference.
+
+#![cfg(feature = "tui")]
+
+use ratatui::style::Modifier;
+use wingmodes::Model;
+use wingmodes::tui::App;
+use wingmodes::tui::keys;
+use wingmodes::tui::render::{buffer_text, frame, replay};
+
+fn app_with(keys_: &str) -> App {
+    let mut a = App::new(
+        Model::embedded_example(),
+        None,
+        "naca_tn1747_swept.yaml".into(),
+    );
+    a.color = false;
+    replay(&mut a, &keys::parse(keys_).unwrap());
+    a
+}
+
+fn text(a: &App, w: u16, h: u16) -> String {
+    buffer_text(&frame(a, w, h))
+}
+
+#[test]
+fn default_view_120x40() {
+    let t = text(&app_with(""), 120, 40);
+    assert!(t.contains("8.649"));
+    insta::assert_snapshot!("default_120x40", t);
+}
+
+#[test]
+fn default_view_80x24() {
+    let t = text(&app_with(""), 80, 24);
+    assert!(t.contains("8.649"));
+    insta::assert_snapshot!("default_80x24", t);
+}
+
+#[test]
+fn help_overlay() {
+    insta::assert_snapshot!("help_120x40", text(&app_with("?"), 120, 40));
+}
+
+#[test]
+fn after_an_edit_the_frequencies_and_chart_change() {
+    let before = text(&app_with(""), 120, 40);
+    // GJ of both stations up by 5 % three times.
+    let t = text(&app_with("lllll+++j+++"), 120, 40);
+    assert_ne!(before, t);
+    assert!(t.contains("[+] modified"));
+    insta::assert_snapshot!("after_gj_edit_120x40", t);
+}
+
+#[test]
+fn antisymmetric_case() {
+    let t = text(&app_with("c"), 120, 40);
+    assert!(t.contains("14.65"));
+    insta::assert_snapshot!("antisymmetric_120x40", t);
+}
+
+#[test]
+fn torsion_only_unswept() {
+    // Tab to Airplane, down to sweep, type 0, then cycle coupling twice: coupled → bending → torsion.
+    let t = text(
+        &app_with("<Tab>j<Enter><BS><BS><BS><BS>0<Enter>KK"),
+        120,
+        40,
+    );
+    assert!(t.contains("symmetric torsion"));
+    insta::assert_snapshot!("torsion_only_120x40", t);
+}
+
+#[test]
+fn too_small_terminal() {
+    let t = text(&app_with(""), 70, 20);
+    assert!(t.contains("terminal too small: 70x20"));
+    insta::assert_snapshot!("too_small_70x20", t);
+}
+
+#[test]
+fn error_in_the_status_bar() {
+    let t = text(
+        &app_with("lll<Enter><BS><BS><BS><BS><BS>-1<Enter>"),
+        120,
+        40,
+    );
+    assert!(t.contains("! refused: stations[0].EI: must be > 0 (got -1)"));
+    insta::assert_snapshot!("refused_edit_120x40", t);
+}
+
+#[test]
+fn ascii_mode_uses_ascii_only() {
+    let mut a = app_with("");
+    a.ascii = true;
+    let t = text(&a, 120, 40);
+    assert!(t.is_ascii(), "non-ASCII glyph in --ascii frame");
+    insta::assert_snapshot!("ascii_120x40", t);
+}
+
+#[test]
+fn the_selected_cell_is_drawn_in_reverse_video() {
+    let a = app_with("l");
+    let buf = frame(&a, 120, 40);
+    // Stations row 0 ("  0.0000 ...") is on screen row 2; the me column starts at x = 19.
+    let rev: Vec<u16> = (0..58)
+        .filter(|&x| buf[(x, 2)].modifier.contains(Modifier::REVERSED))
+        .collect();
+    assert!(!rev.is_empty(), "a reversed cell");
+    let cell_text: String = rev.iter().map(|&x| buf[(x, 2)].symbol()).collect();
+    assert_eq!(
+        cell_text.trim(),
+        "0",
+        "the cursor is on me of the root station"
+    );
+}
