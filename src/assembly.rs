@@ -138,11 +138,24 @@ fn properties_at(stations: &[Station], rule: &Rule) -> Vec<Station> {
         .collect()
 }
 
-/// `Σ a_i b_i` with four partial sums, so the compiler can vectorize it (a single running sum
-/// is a chain of dependent additions).
+/// `Σ a_i b_i`: the inner loop of assembly. On x86-64 processors with AVX2 and FMA a kernel
+/// compiled for them is chosen at run time; elsewhere the portable one runs.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU features the kernel is compiled for were detected just above.
+            return unsafe { dot_fma(a, b) };
+        }
+    }
+    dot_portable(a, b)
+}
+
+/// Eight partial sums, so the additions vectorize and do not wait on each other.
+fn dot_portable(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
     let tail: f64 = ca
         .remainder()
         .iter()
@@ -150,11 +163,31 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
         .map(|(x, y)| x * y)
         .sum();
     for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
+        for k in 0..8 {
             acc[k] += x[k] * y[k];
         }
     }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+    acc.iter().sum::<f64>() + tail
+}
+
+/// The same with fused multiply-adds, compiled for AVX2 + FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn dot_fma(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 16];
+    let (ca, cb) = (a.chunks_exact(16), b.chunks_exact(16));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..16 {
+            acc[k] = x[k].mul_add(y[k], acc[k]);
+        }
+    }
+    acc.iter().sum::<f64>() + tail
 }
 
 /// Write the weighted Gram matrix `Aᵀ diag(w) B` of sampled functions into `out` at
