@@ -152,10 +152,12 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     dot_portable(a, b)
 }
 
-/// Eight partial sums, so the additions vectorize and do not wait on each other.
-fn dot_portable(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 8];
-    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+/// `L` partial sums, so the additions vectorize and do not wait on each other; `madd(x, y, acc)`
+/// is `acc + x·y`, fused or not.
+#[inline(always)]
+fn dot_lanes<const L: usize>(a: &[f64], b: &[f64], madd: impl Fn(f64, f64, f64) -> f64) -> f64 {
+    let mut acc = [0.0; L];
+    let (ca, cb) = (a.chunks_exact(L), b.chunks_exact(L));
     let tail: f64 = ca
         .remainder()
         .iter()
@@ -163,31 +165,22 @@ fn dot_portable(a: &[f64], b: &[f64]) -> f64 {
         .map(|(x, y)| x * y)
         .sum();
     for (x, y) in ca.zip(cb) {
-        for k in 0..8 {
-            acc[k] += x[k] * y[k];
+        for k in 0..L {
+            acc[k] = madd(x[k], y[k], acc[k]);
         }
     }
     acc.iter().sum::<f64>() + tail
 }
 
-/// The same with fused multiply-adds, compiled for AVX2 + FMA.
+fn dot_portable(a: &[f64], b: &[f64]) -> f64 {
+    dot_lanes::<8>(a, b, |x, y, acc| acc + x * y)
+}
+
+/// Compiled for AVX2 + FMA, with fused multiply-adds (Rust never fuses on its own).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn dot_fma(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 16];
-    let (ca, cb) = (a.chunks_exact(16), b.chunks_exact(16));
-    let tail: f64 = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in ca.zip(cb) {
-        for k in 0..16 {
-            acc[k] = x[k].mul_add(y[k], acc[k]);
-        }
-    }
-    acc.iter().sum::<f64>() + tail
+    dot_lanes::<16>(a, b, f64::mul_add)
 }
 
 /// Write the weighted Gram matrix `Aᵀ diag(w) B` of sampled functions into `out` at

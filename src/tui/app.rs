@@ -520,24 +520,8 @@ pub fn update(app: &mut App, action: Action) -> Effect {
                 app.info("baseline set: the Modes list now shows the change from it");
             }
         }
-        Action::Undo => match app.undo.pop() {
-            Some(s) => {
-                let now = app.snapshot();
-                app.redo.push(now);
-                app.restore(s);
-                app.info("undone");
-            }
-            None => app.info("nothing to undo"),
-        },
-        Action::Redo => match app.redo.pop() {
-            Some(s) => {
-                let now = app.snapshot();
-                app.undo.push(now);
-                app.restore(s);
-                app.info("redone");
-            }
-            None => app.info("nothing to redo"),
-        },
+        Action::Undo => travel(app, true),
+        Action::Redo => travel(app, false),
         Action::Save => match app.path.clone() {
             Some(p) => return Effect::Save(p),
             None => {
@@ -580,6 +564,27 @@ pub fn update(app: &mut App, action: Action) -> Effect {
         }
     }
     Effect::None
+}
+
+/// Undo (`back`) or redo: move one snapshot between the two history stacks.
+fn travel(app: &mut App, back: bool) {
+    let popped = if back { app.undo.pop() } else { app.redo.pop() };
+    let Some(s) = popped else {
+        app.info(if back {
+            "nothing to undo"
+        } else {
+            "nothing to redo"
+        });
+        return;
+    };
+    let now = app.snapshot();
+    if back {
+        app.redo.push(now);
+    } else {
+        app.undo.push(now);
+    }
+    app.restore(s);
+    app.info(if back { "undone" } else { "redone" });
 }
 
 fn move_cursor(app: &mut App, d: Dir) {
