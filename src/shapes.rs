@@ -17,21 +17,48 @@ pub struct Shape {
     pub phi: Vec<f64>,
 }
 
-/// `y(ξ) = a0 + ā0 ξ + Σ a_n y_n(ξ)` and `φ(ξ) = b0 + Σ b_m φ_m(ξ)` at one station.
+/// Evaluates `y(ξ) = a0 + ā0 ξ + Σ a_n y_n(ξ)` and `φ(ξ) = b0 + Σ b_m φ_m(ξ)`, reusing its
+/// row buffers from one station to the next.
+struct Evaluator<'a> {
+    basis: &'a Basis,
+    nd: usize,
+    yr: Vec<Jet>,
+    pr: Vec<Jet>,
+}
+
+impl<'a> Evaluator<'a> {
+    fn new(basis: &'a Basis, layout: Layout) -> Evaluator<'a> {
+        Evaluator {
+            basis,
+            nd: layout.n_deflection(),
+            yr: vec![Jet::default(); layout.n_deflection()],
+            pr: vec![Jet::default(); layout.n_twist()],
+        }
+    }
+
+    fn at(&mut self, q: &DVector<f64>, xi: f64) -> (f64, f64) {
+        self.basis.deflection_row(xi, &mut self.yr);
+        self.basis.twist_row(xi, &mut self.pr);
+        let y = self.yr.iter().enumerate().map(|(i, j)| j.v * q[i]).sum();
+        let phi = self
+            .pr
+            .iter()
+            .enumerate()
+            .map(|(i, j)| j.v * q[self.nd + i])
+            .sum();
+        (y, phi)
+    }
+}
+
+/// Deflection and twist of `q` at one station.
 pub fn evaluate(basis: &Basis, layout: Layout, q: &DVector<f64>, xi: f64) -> (f64, f64) {
-    let (nd, nt) = (layout.n_deflection(), layout.n_twist());
-    let mut yr = vec![Jet::default(); nd];
-    let mut pr = vec![Jet::default(); nt];
-    basis.deflection_row(xi, &mut yr);
-    basis.twist_row(xi, &mut pr);
-    let y = yr.iter().enumerate().map(|(i, j)| j.v * q[i]).sum();
-    let phi = pr.iter().enumerate().map(|(i, j)| j.v * q[nd + i]).sum();
-    (y, phi)
+    Evaluator::new(basis, layout).at(q, xi)
 }
 
 /// The shape at `points` equally spaced stations from root to tip.
 pub fn mode_shape(basis: &Basis, layout: Layout, q: &DVector<f64>, points: usize) -> Shape {
     let points = points.max(2);
+    let mut eval = Evaluator::new(basis, layout);
     let mut s = Shape {
         x: Vec::with_capacity(points),
         y: Vec::with_capacity(points),
@@ -39,7 +66,7 @@ pub fn mode_shape(basis: &Basis, layout: Layout, q: &DVector<f64>, points: usize
     };
     for i in 0..points {
         let xi = i as f64 / (points - 1) as f64;
-        let (y, phi) = evaluate(basis, layout, q, xi);
+        let (y, phi) = eval.at(q, xi);
         s.x.push(xi);
         s.y.push(y);
         s.phi.push(phi);

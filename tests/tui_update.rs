@@ -239,3 +239,37 @@ fn saving_goes_through_the_effect_and_is_atomic() {
     assert!(a.modified());
     assert!(a.message.as_ref().unwrap().text.contains("save failed"));
 }
+
+#[test]
+fn a_model_that_cannot_be_solved_keeps_the_last_good_solution() {
+    let mut a = app();
+    // Cantilever, torsion only: only the Im column carries mass for the kept coordinates.
+    press(&mut a, "ccKK");
+    assert_eq!(a.analysis.coupling.as_str(), "torsion");
+    let good = hz(&a);
+    press(&mut a, "ll<Enter><BS><BS><BS><BS>0<Enter>");
+    assert_eq!(a.model.stations[0].im, 0.0);
+    assert!(a.solve_error.is_none(), "the tip still has twist inertia");
+    // Im = 0 at the tip as well: a valid model (the wing still has mass m) that has no twist
+    // inertia at all, so nothing can be solved for the torsion-only analysis.
+    press(&mut a, "j<Enter><BS><BS><BS><BS>0<Enter>");
+    assert_eq!(
+        a.model.stations[1].im, 0.0,
+        "the edit itself is valid and kept"
+    );
+    assert!(
+        a.solve_error.as_ref().unwrap().contains("no mass"),
+        "{:?}",
+        a.solve_error
+    );
+    assert!(a.message.as_ref().unwrap().error);
+    assert_ne!(
+        hz(&a),
+        good,
+        "the solution shown is the last good one (tip Im = 16)"
+    );
+    assert!(!hz(&a).is_empty());
+    // Undo brings back a solvable model and clears the error.
+    press(&mut a, "u");
+    assert!(a.solve_error.is_none());
+}
