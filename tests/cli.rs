@@ -383,3 +383,24 @@ fn converge_shows_monotone_rows_and_refuses_bad_term_counts() {
         &["--max-terms"],
     );
 }
+
+#[test]
+fn a_reader_that_goes_away_early_is_not_a_crash() {
+    // `wingmodes sweep ... | head -1`: the pipe closes after the first line.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wingmodes"))
+        .args(["sweep", "models/transport_wing.yaml", "--points", "100000"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = child.stdout.take().unwrap();
+    let mut first = [0u8; 16];
+    std::io::Read::read_exact(&mut out, &mut first).unwrap();
+    assert_eq!(&first, b"omega_rad_s,freq");
+    drop(out);
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
