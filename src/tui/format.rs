@@ -3,6 +3,20 @@
 /// Engineering notation with 4 significant figures: the exponent is a multiple of 3 and the
 /// mantissa lies in 1..1000 ("8.000e9", "25.00e-3", "16.00", "-70.00", "400.0e3", "0").
 pub fn eng(v: f64) -> String {
+    eng_digits(v, 4)
+}
+
+/// [`eng`], with fewer significant figures where that is what it takes to fit `width`
+/// characters (a truncated number would be a wrong number).
+pub fn eng_fit(v: f64, width: usize) -> String {
+    (1..=4)
+        .rev()
+        .map(|d| eng_digits(v, d))
+        .find(|t| t.chars().count() <= width)
+        .unwrap_or_else(|| format!("{v:.0e}"))
+}
+
+fn eng_digits(v: f64, digits: i32) -> String {
     if v == 0.0 {
         return "0".into();
     }
@@ -12,7 +26,7 @@ pub fn eng(v: f64) -> String {
     let mut exp3 = (v.abs().log10() / 3.0).floor() as i32 * 3;
     let mut mant = v / 10f64.powi(exp3);
     // Rounding to 4 figures may carry into the next power of 1000.
-    let decimals = |m: f64| 3 - (m.abs().log10().floor() as i32).clamp(0, 2);
+    let decimals = |m: f64| (digits - 1 - (m.abs().log10().floor() as i32).clamp(0, 2)).max(0);
     let mut text = format!("{:.*}", decimals(mant) as usize, mant);
     if text.trim_start_matches('-').starts_with("1000") {
         exp3 += 3;
@@ -54,6 +68,10 @@ mod tests {
         assert_eq!(eng(1.0), "1.000");
         assert_eq!(eng(0.0), "0");
         assert_eq!(eng(6.136e8), "613.6e6");
+        assert_eq!(eng(-0.9408), "-940.8e-3");
+        assert_eq!(eng_fit(-0.9408, 9), "-940.8e-3");
+        assert_eq!(eng_fit(-1.2345e-12, 9), "-1.23e-12");
+        assert_eq!(eng_fit(-1.2345e-12, 8), "-1.2e-12");
         assert_eq!(freq(8.648711), "8.649");
         assert_eq!(freq(125.0097), "125.0");
         assert_eq!(freq(2837.11), "2837");

@@ -6,7 +6,7 @@ use ratatui::widgets::{Cell, Row, Table, TableState};
 
 use super::Theme;
 use crate::tui::app::{AirField, App, Panel};
-use crate::tui::format::eng;
+use crate::tui::format::eng_fit;
 
 /// Width of the panel (borders included).
 pub const WIDTH: u16 = 26;
@@ -15,7 +15,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let focused = app.focus == Panel::Airplane;
     let fields = AirField::all(&app.model);
     let rows = fields.iter().enumerate().map(|(i, field)| {
-        let value = Cell::from(format!("{:>9}", eng(field.get(&app.model))));
+        let value = Cell::from(format!("{:>9}", eng_fit(field.get(&app.model), 9)));
         let value = if focused && i == app.air_row {
             value.style(theme.cursor())
         } else {
