@@ -214,3 +214,37 @@ fn the_embedded_model_is_the_paper_airplane() {
     let embedded = wingmodes::Model::embedded_example();
     assert_eq!(embedded, model("naca_tn1747_swept.yaml"));
 }
+
+#[test]
+fn a_suspension_spring_holds_one_rigid_motion_in_the_symmetric_case_only() {
+    let mut a = paper_airplane(45.0);
+    let free = run(&a, Case::Symmetric, Coupling::Coupled, 8, 8);
+    let anti_free = run(&a, Case::Antisymmetric, Coupling::Coupled, 8, 8);
+    let mut spring_mode = 0.0;
+    for k in [1.0e2, 1.0e3, 1.0e4] {
+        a.suspension = wingmodes::model::Suspension {
+            stiffness: k,
+            e: 0.0,
+        };
+        let s = run(&a, Case::Symmetric, Coupling::Coupled, 8, 8);
+        // One spring restrains one combination of heave and pitch; the other stays rigid.
+        assert_eq!(s.modes.iter().filter(|m| m.rigid).count(), 1, "k = {k}");
+        let w = s.elastic().next().unwrap().omega;
+        assert!(w > spring_mode, "a stiffer spring raises the spring mode");
+        assert!(w < free.elastic().next().unwrap().omega);
+        spring_mode = w;
+        // Elastic modes are only raised by the added stiffness.
+        let e0: Vec<f64> = elastic_rad(&free);
+        for (a, b) in elastic_rad(&s)[1..].iter().zip(&e0) {
+            assert!(*a >= b * (1.0 - 1e-12));
+        }
+        // The antisymmetric case does not feel it.
+        let anti = run(&a, Case::Antisymmetric, Coupling::Coupled, 8, 8);
+        assert_row(
+            &elastic_rad(&anti),
+            &elastic_rad(&anti_free),
+            1e-12,
+            "antisymmetric",
+        );
+    }
+}
