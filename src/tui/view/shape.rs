@@ -1,6 +1,6 @@
 //! The mode shape chart of the selected mode: bending y(x/L) as a line and twist φ(x/L) as
-//! dots, each scaled to its own maximum (the maxima and their ratio are printed), nodes of the
-//! bending curve marked on the axis.
+//! dots, each scaled to its own maximum (the maxima and their ratio are printed), nodes of both
+//! curves marked on the axis with their own glyphs.
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -51,14 +51,17 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         String::new()
     };
     let text = format!(
-        "- y max {}  {} {} max {} rad{ratio}",
+        "-y {}  {}{} {} rad{ratio}  {}{} nodes",
         eng(ymax),
         theme.twist_glyph(),
         theme.phi(),
-        eng(pmax)
+        eng(pmax),
+        theme.node_glyph(),
+        theme.twist_node_glyph(),
     );
     f.render_widget(Paragraph::new(text).style(theme.dim()), legend);
     let nodes = shapes::nodes(&s.x, &s.y);
+    let twist_nodes = shapes::nodes(&s.x, &s.phi);
     let canvas = Canvas::default()
         .marker(theme.marker())
         .x_bounds([0.0, 1.0])
@@ -85,6 +88,9 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                         ratatui::style::Style::default().fg(theme.second_curve()),
                     ),
                 );
+            }
+            for &n in &twist_nodes {
+                ctx.print(n, 0.0, theme.twist_node_glyph());
             }
             for &n in &nodes {
                 ctx.print(n, 0.0, theme.node_glyph());

@@ -123,6 +123,11 @@ impl Theme {
         if self.ascii { "x" } else { "◆" }
     }
 
+    /// Glyph for a node of the twist curve.
+    pub fn twist_node_glyph(&self) -> &'static str {
+        if self.ascii { "+" } else { "○" }
+    }
+
     pub fn phi(&self) -> &'static str {
         if self.ascii { "phi" } else { "φ" }
     }
