@@ -119,6 +119,19 @@ impl Solution {
         }
     }
 
+    /// The sweep's upper end: the override (command line), else the model's `omega_max`, else
+    /// [`Self::auto_omega_max`].
+    pub fn omega_max(&self, model: &Model, override_omega: Option<f64>) -> Result<f64, FieldError> {
+        match override_omega.or(model.analysis.omega_max) {
+            Some(w) if w.is_finite() && w > 0.0 => Ok(w),
+            Some(w) => Err(FieldError::new(
+                "omega_max",
+                format!("must be a finite number > 0 (got {w})"),
+            )),
+            None => Ok(self.auto_omega_max()),
+        }
+    }
+
     /// The determinant sweep of this solution.
     pub fn sweep(&self, omega_max: f64, points: usize, method: Method) -> Sweep {
         determinant::sweep(&self.pencil, omega_max, points, method)

@@ -11,15 +11,9 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     let sol = super::solve(&l)?;
     let points = sweep_points(&l.model, args.points)
         .map_err(|e| format!("--{e}").replace("sweep_points", "points"))?;
-    let omega_max = match args.omega_max.or(l.model.analysis.omega_max) {
-        Some(w) if w.is_finite() && w > 0.0 => w,
-        Some(w) => {
-            return Err(format!(
-                "--omega-max: must be a finite number > 0 (got {w})"
-            ));
-        }
-        None => sol.auto_omega_max(),
-    };
+    let omega_max = sol
+        .omega_max(&l.model, args.omega_max)
+        .map_err(|e| format!("--{e}").replace("omega_max", "omega-max"))?;
     let sw = sol.sweep(omega_max, points, args.method);
     let two_pi = 2.0 * std::f64::consts::PI;
     let mut text = String::with_capacity(40 * points);

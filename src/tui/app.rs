@@ -9,7 +9,7 @@ use tui_input::backend::crossterm::EventHandler;
 
 use crate::determinant::{Method, Sweep};
 use crate::model::{MAX_MODES, Model, Station};
-use crate::solver::{Analysis, DEFAULT_SWEEP_POINTS, Solution, Solver};
+use crate::solver::{Analysis, DEFAULT_SWEEP_POINTS, Solution, Solver, sweep_points};
 use crate::tui::action::{Action, Dir};
 
 /// The panel that has the keyboard.
@@ -304,16 +304,11 @@ impl App {
     fn resolve(&mut self) -> Result<(), String> {
         match self.solver.solve(&self.model, &self.analysis) {
             Ok(sol) => {
-                let wmax = self
-                    .model
-                    .analysis
-                    .omega_max
-                    .unwrap_or_else(|| sol.auto_omega_max());
-                let points = self
-                    .model
-                    .analysis
-                    .sweep_points
-                    .unwrap_or(DEFAULT_SWEEP_POINTS);
+                // The model's own sweep settings were validated when it was loaded or edited.
+                let wmax = sol
+                    .omega_max(&self.model, None)
+                    .unwrap_or_else(|_| sol.auto_omega_max());
+                let points = sweep_points(&self.model, None).unwrap_or(DEFAULT_SWEEP_POINTS);
                 self.sweep = Some(sol.sweep(wmax, points, Method::Tridiagonal));
                 self.selected = self.selected.min(sol.modes.len().saturating_sub(1));
                 self.solution = Some(sol);
