@@ -52,19 +52,6 @@ impl Layout {
     pub fn b(&self, m: usize) -> usize {
         self.n_deflection() + m
     }
-
-    /// Name of coordinate `i` ("a0", "a0bar", "a3", "b0", "b2").
-    pub fn name(&self, i: usize) -> String {
-        if i == Self::A0 {
-            "a0".into()
-        } else if i == Self::A0_BAR {
-            "a0bar".into()
-        } else if i < self.b0() {
-            format!("a{}", i - 1)
-        } else {
-            format!("b{}", i - self.b0())
-        }
-    }
 }
 
 /// The basis sampled at the points of a quadrature rule: computed once per station layout and

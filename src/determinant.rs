@@ -30,15 +30,6 @@ impl SignedLog {
         log10: f64::NEG_INFINITY,
     };
 
-    /// The plain value (may overflow to ±∞ far from every root).
-    pub fn value(&self) -> f64 {
-        if self.sign == 0.0 {
-            0.0
-        } else {
-            self.sign * 10f64.powf(self.log10)
-        }
-    }
-
     /// Scientific notation that never overflows: `-1.234567e+450` is printed as such.
     pub fn to_sci(&self, digits: usize) -> String {
         if self.sign == 0.0 {

@@ -50,11 +50,6 @@ impl<'a> Evaluator<'a> {
     }
 }
 
-/// Deflection and twist of `q` at one station.
-pub fn evaluate(basis: &Basis, layout: Layout, q: &DVector<f64>, xi: f64) -> (f64, f64) {
-    Evaluator::new(basis, layout).at(q, xi)
-}
-
 /// The shape at `points` equally spaced stations from root to tip.
 pub fn mode_shape(basis: &Basis, layout: Layout, q: &DVector<f64>, points: usize) -> Shape {
     let points = points.max(2);

@@ -132,10 +132,6 @@ impl Theme {
         if self.ascii { "phi" } else { "φ" }
     }
 
-    pub fn omega(&self) -> &'static str {
-        if self.ascii { "w" } else { "ω" }
-    }
-
     pub fn delta(&self) -> &'static str {
         if self.ascii { "d%" } else { "Δ%" }
     }
