@@ -51,6 +51,7 @@ fn analysis(n: usize) -> Analysis {
         coupling: Coupling::Coupled,
         bending_modes: n,
         torsion_modes: n,
+        basis: wingmodes::model::BasisKind::Cantilever,
     }
 }
 

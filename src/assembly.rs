@@ -146,7 +146,10 @@ impl System {
 fn properties_at(stations: &[Station], rule: &Rule) -> Vec<Station> {
     rule.intervals()
         .iter()
-        .map(|&(k, t)| stations[k].lerp(&stations[k + 1], t))
+        .map(|&(k, xi)| {
+            let (a, b) = (&stations[k], &stations[k + 1]);
+            a.lerp(b, (xi - a.x) / (b.x - a.x))
+        })
         .collect()
 }
 
@@ -264,6 +267,99 @@ pub fn assemble(model: &Model, basis: &Basis, sampled: &Sampled, case: Case) -> 
 
 /// A linear functional over `q` with few non-zero entries.
 type Sparse = Vec<(usize, f64)>;
+
+/// A 2×2 mass block `[[m, me], [me, Im]]` whose determinant is at most this fraction of
+/// `m·Im` is singular: a zero the model states (`m = Im = 0`, or `Im = me²/m` to the
+/// validation's own slack), never a small ratio of masses.
+pub const STATED_ZERO: f64 = 1e-12;
+
+/// The directions over `(y, φ)` in which the block `[[m, me], [me, Im]]` carries mass: both
+/// when it is regular, `y + e φ` (`e = me/m`) when it is singular with `m > 0`, `φ` when only
+/// `Im > 0`, none when it is zero (`docs/method.md` §"Massless directions").
+fn mass_directions(m: f64, me: f64, im: f64) -> Vec<(f64, f64)> {
+    let det = m * im - me * me;
+    if m > 0.0 && im > 0.0 && det > STATED_ZERO * m * im {
+        vec![(1.0, 0.0), (0.0, 1.0)]
+    } else if m > 0.0 {
+        vec![(1.0, me / m)]
+    } else if im > 0.0 {
+        vec![(0.0, 1.0)]
+    } else {
+        Vec::new()
+    }
+}
+
+/// Whether the model states a zero of mass: a station interval of positive length whose mass
+/// block at its midpoint is singular (a massless stretch, twist without inertia, all the mass
+/// on one line). Only then can the mass matrix have a null space, and only then is it sought.
+pub fn has_stated_zeros(model: &Model) -> bool {
+    model.stations.windows(2).any(|w| {
+        w[1].x > w[0].x && {
+            let mid = w[0].lerp(&w[1], 0.5);
+            mass_directions(mid.m, mid.me, mid.im).len() < 2
+        }
+    })
+}
+
+/// The mass-carrier functionals over `q` (rows): for each quadrature point of a station
+/// interval, each point mass and the fuselage, the directions in which its mass block carries
+/// mass, applied to the basis rows there and weighted by the quadrature weight only. Their
+/// common null space is the null space of `M` (each contribution to `M` is positive
+/// semidefinite), and it does not depend on the mass magnitudes.
+pub fn carriers(model: &Model, basis: &Basis, sampled: &Sampled) -> DMatrix<f64> {
+    let layout = sampled.layout;
+    let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+    let props = properties_at(&model.stations, &sampled.rule);
+    let w = sampled.rule.weights();
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let row_at = |y: &dyn Fn(usize) -> f64, phi: &dyn Fn(usize) -> f64, (dy, dp): (f64, f64)| {
+        let mut r = vec![0.0; nd + nt];
+        for (i, v) in r[..nd].iter_mut().enumerate() {
+            *v = dy * y(i);
+        }
+        for (i, v) in r[nd..].iter_mut().enumerate() {
+            *v = dp * phi(i);
+        }
+        r
+    };
+    for (p, st) in props.iter().enumerate() {
+        let sw = w[p].sqrt();
+        for d in mass_directions(st.m, st.me, st.im) {
+            rows.push(row_at(
+                &|i| sw * sampled.y[(p, i)],
+                &|i| sw * sampled.phi[(p, i)],
+                d,
+            ));
+        }
+    }
+    let mut yr = vec![Jet::default(); nd];
+    let mut pr = vec![Jet::default(); nt];
+    for pm in &model.point_masses {
+        basis.deflection_row(pm.x, &mut yr);
+        basis.twist_row(pm.x, &mut pr);
+        for d in mass_directions(pm.mass, pm.me, pm.im) {
+            rows.push(row_at(&|i| yr[i].v, &|i| pr[i].v, d));
+        }
+    }
+    let f = &model.fuselage;
+    let [h, theta, roll] = root_functionals(model, layout);
+    let dense = |parts: &[(&Sparse, f64)]| {
+        let mut r = vec![0.0; nd + nt];
+        for (sp, c) in parts {
+            for &(i, v) in sp.iter() {
+                r[i] += c * v;
+            }
+        }
+        r
+    };
+    for (dh, dt) in mass_directions(f.mass, f.mass * f.e, f.pitch_inertia) {
+        rows.push(dense(&[(&h, dh), (&theta, dt)]));
+    }
+    if f.roll_inertia > 0.0 {
+        rows.push(dense(&[(&roll, 1.0)]));
+    }
+    DMatrix::from_fn(rows.len(), nd + nt, |i, j| rows[i][j])
+}
 
 /// The root functionals `h = y(0)`, `θ = φ(0) cosΛ − y'(0) sinΛ`, `Φ = φ(0) sinΛ + y'(0) cosΛ`
 /// over `q` (`docs/method.md` §"Matrices and assembly", fuselage). They involve the rigid

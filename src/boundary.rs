@@ -7,7 +7,7 @@
 use nalgebra::DMatrix;
 
 use crate::assembly::Layout;
-use crate::error::SolveError;
+use crate::error::{RigidMotion, SolveError};
 use crate::model::{Case, Coupling};
 
 /// Sweep angles whose sine is below this are treated as unswept where that changes which
@@ -23,6 +23,9 @@ pub struct Reduction {
     names: Vec<String>,
     /// The columns of `T` as sparse lists `(row, value)`: each has one or two entries.
     columns: Vec<Vec<(usize, f64)>>,
+    /// The columns that touch only the rigid coordinates `a0`, `ā0`, `b0`, and the rigid
+    /// motion each is (`docs/method.md` §"Rigid-body modes").
+    rigid: Vec<(usize, RigidMotion)>,
 }
 
 impl Reduction {
@@ -43,6 +46,17 @@ impl Reduction {
 
     pub fn is_empty(&self) -> bool {
         self.names.is_empty()
+    }
+
+    /// The columns whose support lies in `{a0, ā0, b0}` (they carry no strain energy), with
+    /// the rigid motion each is.
+    pub fn rigid(&self) -> &[(usize, RigidMotion)] {
+        &self.rigid
+    }
+
+    /// The columns of `T` as sparse lists `(row of q, value)`.
+    pub fn columns(&self) -> &[Vec<(usize, f64)>] {
+        &self.columns
     }
 
     /// `Tᵀ A T` for symmetric `A`, using the sparsity of `T` (O(r²) instead of O(n² r)).
@@ -134,8 +148,27 @@ pub fn reduction(
             t[(i, j)] = v;
         }
     }
+    let rigid_rows = [Layout::A0, Layout::A0_BAR, layout.b0()];
+    let rigid = cols
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, c))| c.iter().all(|(i, _)| rigid_rows.contains(i)))
+        .map(|(j, (name, _))| {
+            let motion = match name.as_str() {
+                "a0" => RigidMotion::Heave,
+                "a0bar" => RigidMotion::Roll,
+                _ => RigidMotion::Pitch,
+            };
+            (j, motion)
+        })
+        .collect();
     let (names, columns) = cols.into_iter().unzip();
-    Ok(Reduction { t, names, columns })
+    Ok(Reduction {
+        t,
+        names,
+        columns,
+        rigid,
+    })
 }
 
 /// The geometric root constraints of a case as rows over `(y(0), y'(0), φ(0))`, with `x`

@@ -6,22 +6,26 @@
 //!
 //! Two routes evaluate it:
 //! * **LU** (the paper's Crout method): factor `M_r − K_r/ω²` at every ω;
-//! * **tridiagonal**: reduce `C = L⁻¹ K_r L⁻ᵀ` once to `T = Qᵀ C Q`; then
-//!   `D(ω)/det(M_r) = det(I − T/ω²)` is an O(n) recurrence, and the signs of its pivots count
-//!   the roots below ω (Sturm sequence), so no root can hide between two sweep points.
+//! * **tridiagonal**: reduce the flexibility form `A` (eigenvalues `μ_i = 1/ω_i²`, see
+//!   [`crate::eigen`]) once to `T = Qᵀ A Q`; then `D(ω)/det(M_r) = det(T − I/ω²)/det(T)` is an
+//!   O(n) recurrence, and the signs of its pivots count the eigenvalues `μ_i < 1/ω²`, so the
+//!   roots below ω are the rest (Sturm sequence): no root can hide between two sweep points.
+//!
+//! Rigid-body roots (ω = 0) contribute the factor 1 and are counted from the structure; the
+//! infinite roots of massless directions are not in the pencil at all.
 
 use nalgebra::{DMatrix, SymmetricTridiagonal};
 
-use crate::eigen::{Pencil, RIGID_FRACTION};
+use crate::eigen::Pencil;
 use crate::error::{NotBracketed, ParseNameError};
 use crate::roots;
 
 /// The LU route folds its running product of pivots into the logarithm whenever it leaves
 /// this range, far inside f64's so that one more pivot cannot overflow it.
 const PRODUCT_RANGE: std::ops::RangeInclusive<f64> = 1e-150..=1e150;
-/// A sweep starts at this multiple of the rigid-body threshold frequency (or half a step,
-/// whichever is lower): above every rigid zero, below every elastic root.
-const START_ABOVE_RIGID: f64 = 3.0;
+/// Halvings at most of the sweep's first point while elastic roots lie below it (every root
+/// is positive, and 1100 halvings reach below the smallest positive double).
+const MAX_HALVINGS: usize = 1100;
 /// Bisection on the Sturm count stops when a piece is narrower than this (relative): the
 /// roots left in it are coincident to rounding, a repeated root.
 const REPEATED_WIDTH: f64 = 1e-14;
@@ -154,58 +158,79 @@ impl LuRoute {
         }
     }
 
-    /// `D(ω)/det(M_r)`.
+    /// `D(ω)/det(M_r)`. Below ω = 1 (where `1/ω²` could overflow) the matrix is
+    /// `ω² M − K`, and the determinant is corrected by `ω^{−2n}`.
     pub fn normalized(&self, omega: f64) -> SignedLog {
         let mut a = self.scratch.borrow_mut();
-        let s = 1.0 / (omega * omega);
+        let w2 = omega * omega;
+        let (cm, ck, log10_c) = if w2 >= 1.0 {
+            (1.0, 1.0 / w2, 0.0)
+        } else {
+            (w2, 1.0, -2.0 * omega.log10())
+        };
         for ((x, m), k) in a.iter_mut().zip(&self.m).zip(&self.k) {
-            *x = m - k * s;
+            *x = m * cm - k * ck;
         }
         let d = lu_determinant_in_place(&mut a, self.n);
         SignedLog {
             sign: d.sign,
-            log10: d.log10 - self.log10_det_m,
+            log10: d.log10 + self.n as f64 * log10_c - self.log10_det_m,
         }
     }
 }
 
-/// The tridiagonal route: `T = Qᵀ (L⁻¹ K L⁻ᵀ) Q`, computed once.
+/// The tridiagonal route: `T = Qᵀ A Q` of the flexibility form, computed once.
 #[derive(Debug, Clone)]
 pub struct TridiagonalRoute {
     diag: Vec<f64>,
     /// Squares of the off-diagonal entries.
     off2: Vec<f64>,
-    /// Gershgorin bound on the largest eigenvalue.
+    /// Gershgorin bound on the largest eigenvalue `μ`.
     bound: f64,
+    /// `log10 det T = Σ log10 μ_i`.
+    log10_det: f64,
+    /// Rigid-body roots, counted below every ω > 0.
+    rigid: usize,
 }
 
 impl TridiagonalRoute {
     pub fn new(p: &Pencil) -> TridiagonalRoute {
-        let c = p.standard_form().clone();
+        let c = p.flexibility().clone();
         let n = c.nrows();
-        let (diag, off) = if n == 1 {
-            (vec![c[(0, 0)]], vec![])
-        } else {
-            let t = SymmetricTridiagonal::new(c);
-            let (d, o) = t.unpack_tridiagonal();
-            (d.iter().cloned().collect(), o.iter().cloned().collect())
+        let (diag, off) = match n {
+            0 => (vec![], vec![]),
+            1 => (vec![c[(0, 0)]], vec![]),
+            _ => {
+                let t = SymmetricTridiagonal::new(c);
+                let (d, o) = t.unpack_tridiagonal();
+                (d.iter().cloned().collect(), o.iter().cloned().collect())
+            }
         };
         let mut bound: f64 = 0.0;
         for i in 0..n {
             let left = if i > 0 { off[i - 1].abs() } else { 0.0 };
-            let right = if i < n - 1 { off[i].abs() } else { 0.0 };
+            let right = if i + 1 < n { off[i].abs() } else { 0.0 };
             bound = bound.max(diag[i].abs() + left + right);
         }
-        TridiagonalRoute {
+        let mut r = TridiagonalRoute {
             diag,
             off2: off.iter().map(|e: &f64| e * e).collect(),
             bound,
+            log10_det: 0.0,
+            rigid: p.rigid(),
+        };
+        // det T = det(T − 0·I), by the same recurrence with the shift zero.
+        if n > 0 {
+            let (d, _) = r.minors([0.0; 1], [false; 1])[0];
+            r.log10_det = d.log10;
         }
+        r
     }
 
-    /// `(D(ω)/det(M_r), number of roots ω_i < ω)` by the pivots of `T − ω² I`:
-    /// `d_k = (t_kk − ω²) − e²_{k−1}/d_{k−1}`; `det(I − T/ω²) = Π d_k · (−1/ω²)ⁿ`, and the
-    /// count of negative pivots is the number of eigenvalues of T below ω² (Sturm).
+    /// `(D(ω)/det(M_r), number of roots ω_i < ω)`, rigid roots included: the pivots of
+    /// `T − I/ω²` by a three-term recurrence; `D/det(M_r) = det(T − I/ω²)/det(T)`, and the
+    /// count of negative pivots is the number of `μ_i` below `1/ω²`, so the roots below ω are
+    /// the other elastic ones plus the rigid ones (Sturm).
     pub fn evaluate(&self, omega: f64) -> (SignedLog, usize) {
         self.evaluate_lanes([omega; 1])[0]
     }
@@ -222,33 +247,78 @@ impl TridiagonalRoute {
         out
     }
 
-    /// The recurrence of [`Self::evaluate`] for `L` values of ω at once.
-    #[inline(always)]
     fn evaluate_lanes<const L: usize>(&self, omega: [f64; L]) -> [(SignedLog, usize); L] {
-        // Three-term recurrence on the leading minors of (T − ω²I)/ω²:
-        // p_k = a_k p_{k−1} − (e²_{k−1}/ω⁴) p_{k−2}, with p_0 = 1; the pivots are
-        // d_k = p_k/p_{k−1}, so a sign change between p_{k−1} and p_k is a negative pivot.
-        // No division sits in the dependency chain; the pair (p_{k−1}, p_k) is rescaled by an
+        let res = self.minors(omega, [true; L]);
+        let n = self.diag.len();
+        std::array::from_fn(|l| {
+            let (d, neg) = res[l];
+            (
+                SignedLog {
+                    sign: d.sign,
+                    log10: d.log10 - self.log10_det,
+                },
+                self.rigid + n - neg,
+            )
+        })
+    }
+
+    /// `det(T − s I)` and its count of negative pivots for `L` shifts at once: `s = 1/ω²` for
+    /// the lanes marked `inverse`, `s = ω` (used as the shift itself) for the others.
+    #[inline(always)]
+    fn minors<const L: usize>(
+        &self,
+        omega: [f64; L],
+        inverse: [bool; L],
+    ) -> [(SignedLog, usize); L] {
+        // Three-term recurrence on the leading minors of (T − sI)/c with c = max(s, bound):
+        // p_k = a_k p_{k−1} − f_k p_{k−2}, a_k = (t_k − s)/c, f_k = e²_{k−1}/c², p_0 = 1. The
+        // pivots are d_k = p_k/p_{k−1}, so a sign change between p_{k−1} and p_k is a negative
+        // pivot. Where s > bound (low ω) the coefficients are written in ω itself,
+        // a_k = t_k ω² − 1 and f_k = e² ω⁴, so that nothing overflows however small ω is. No
+        // division sits in the dependency chain; the pair (p_{k−1}, p_k) is rescaled by an
         // exact power of two when it grows or shrinks too far.
         const BIG: f64 = 1e150;
         const SCALE: f64 = 1.0 / 1.2676506002282294e30; // 2^-100
         const LOG10_2_100: f64 = 30.102_999_566_398_12; // log10(2^100)
-        let inv: [f64; L] = omega.map(|w| 1.0 / (w * w));
-        let inv2 = inv.map(|x| x * x);
-        let tiny = inv.map(|x| f64::EPSILON * (self.bound * x).max(f64::MIN_POSITIVE));
-        let mut below = [0usize; L];
+        let bound = self.bound.max(f64::MIN_POSITIVE);
+        // Per lane: (multiplier of t, constant, multiplier of e², log10 c).
+        let coef: [(f64, f64, f64, f64); L] = std::array::from_fn(|l| {
+            let w = omega[l];
+            if inverse[l] {
+                let w2 = w * w;
+                if w2 * bound < 1.0 {
+                    // s = 1/ω² > bound: c = s.
+                    (w2, -1.0, w2 * w2, -2.0 * w.log10())
+                } else {
+                    let s = 1.0 / w2;
+                    (
+                        1.0 / bound,
+                        -s / bound,
+                        1.0 / (bound * bound),
+                        bound.log10(),
+                    )
+                }
+            } else {
+                let s = w;
+                let c = s.max(bound);
+                (1.0 / c, -s / c, 1.0 / (c * c), c.log10())
+            }
+        });
+        let tiny = f64::EPSILON;
+        let mut neg = [0usize; L];
         let mut exp10 = [0.0f64; L];
         let mut p_prev = [0.0f64; L];
         let mut p = [1.0f64; L];
         for (i, &t) in self.diag.iter().enumerate() {
             let e2 = if i > 0 { self.off2[i - 1] } else { 0.0 };
             for l in 0..L {
-                let mut next = (t * inv[l] - 1.0) * p[l] - e2 * inv2[l] * p_prev[l];
+                let (ct, c0, ce, _) = coef[l];
+                let mut next = (t * ct + c0) * p[l] - e2 * ce * p_prev[l];
                 if next == 0.0 {
-                    // A zero pivot counts as negative (T − ω²I singular at rounding level).
-                    next = -tiny[l] * p[l];
+                    // A zero pivot counts as negative (T − sI singular at rounding level).
+                    next = -tiny * p[l];
                 }
-                below[l] += usize::from((next < 0.0) != (p[l] < 0.0));
+                neg[l] += usize::from((next < 0.0) != (p[l] < 0.0));
                 p_prev[l] = p[l];
                 p[l] = next;
                 let mag = next.abs();
@@ -260,28 +330,26 @@ impl TridiagonalRoute {
                 }
             }
         }
-        // det(I − T/ω²) = (−1)ⁿ det((T − ω²I)/ω²) = (−1)ⁿ p_n
-        let odd = self.diag.len() % 2 == 1;
+        let n = self.diag.len() as f64;
         std::array::from_fn(|l| {
-            let sign = if odd { -p[l].signum() } else { p[l].signum() };
             (
                 SignedLog {
-                    sign,
-                    log10: exp10[l] + p[l].abs().log10(),
+                    sign: p[l].signum(),
+                    log10: exp10[l] + p[l].abs().log10() + n * coef[l].3,
                 },
-                below[l],
+                neg[l],
             )
         })
     }
 
-    /// Number of roots below ω.
+    /// Number of roots below ω (rigid ones included).
     pub fn count_below(&self, omega: f64) -> usize {
         self.evaluate(omega).1
     }
 
-    /// Frequencies below this are rigid-body zeros.
-    pub fn rigid_omega(&self) -> f64 {
-        (RIGID_FRACTION * self.bound).sqrt()
+    /// Number of rigid-body roots.
+    pub fn rigid(&self) -> usize {
+        self.rigid
     }
 }
 
@@ -366,12 +434,14 @@ pub fn sweep(p: &Pencil, omega_max: f64, points: usize, method: Method) -> Sweep
         None => tri.evaluate(w).0,
     };
     let points = points.max(2);
-    // Start just above the rigid-body zeros, below the first sweep point.
-    let w_start = (START_ABOVE_RIGID * tri.rigid_omega()).min(0.5 * omega_max / points as f64);
-    let (start_val, rigid) = match &lu {
+    // Start half a step above zero: the rigid roots (ω = 0) lie below, and any elastic root
+    // below the start is isolated from a point halved down until the count holds none.
+    let w_start = 0.5 * omega_max / points as f64;
+    let (start_val, start_count) = match &lu {
         Some(r) => (r.normalized(w_start), tri.count_below(w_start)),
         None => tri.evaluate(w_start),
     };
+    let rigid = tri.rigid();
     let mut s = Sweep {
         omega: Vec::with_capacity(points),
         det: Vec::with_capacity(points),
@@ -380,12 +450,24 @@ pub fn sweep(p: &Pencil, omega_max: f64, points: usize, method: Method) -> Sweep
         expected: 0,
         notes: Vec::new(),
     };
+    if start_count > rigid {
+        let (mut lo, mut c) = (w_start, start_count);
+        for _ in 0..MAX_HALVINGS {
+            if c <= rigid || lo <= f64::MIN_POSITIVE {
+                break;
+            }
+            lo *= 0.5;
+            c = tri.count_below(lo);
+        }
+        s.roots
+            .extend(isolate(&tri, &value, lo, w_start, c, start_count));
+    }
     let grid: Vec<f64> = (1..=points)
         .map(|i| omega_max * i as f64 / points as f64)
         .collect();
     let tri_values = tri.evaluate_many(&grid);
     let mut prev_w = w_start;
-    let mut prev_count = rigid;
+    let mut prev_count = start_count;
     let mut prev_val = start_val;
     for (&w, &(tv, count)) in grid.iter().zip(&tri_values) {
         let v = match &lu {

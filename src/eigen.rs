@@ -1,77 +1,195 @@
-//! The generalized symmetric eigenproblem `K_r r = ω² M_r r`
-//! (`docs/method.md` §"Eigenproblem").
+//! The generalized symmetric eigenproblem `K_r r = ω² M_r r`: `docs/method.md` §"Rigid-body modes",
+//! `docs/method.md` §"Flexibility form" and `docs/method.md` §"Massless directions".
 //!
-//! `M_r = L Lᵀ` (Cholesky), `C = L⁻¹ K_r L⁻ᵀ`, symmetric eigen of `C`, `r = L⁻ᵀ z`.
-//!
-//! When all wing mass sits in point masses, `M_r` is singular once more functions are kept than
-//! there are mass degrees of freedom; the extra roots are infinite. Then the massless directions
-//! of `M_r` are condensed out statically (exact for massless coordinates: `K₂₂ x₂ = −K₂₁ x₁`),
-//! which leaves a positive definite pencil whose roots are the finite ones.
+//! 1. **Rigid modes from the structure.** The reduced coordinates whose columns of the root map
+//!    touch only `a0`, `ā0` and `b0` carry no strain energy: `K_r` is exactly zero on them
+//!    (the second derivatives of 1 and ξ and the first derivative of 1 are exactly 0.0), except
+//!    for the suspension spring, which within their span is `α c cᵀ`. So the rigid subspace `R`
+//!    is their whole span without a spring, and the orthogonal complement of `c` in it with one.
+//!    The rest — elastic columns, and a spring-held rigid direction — is `E0`. Then
+//!    `K_e = E0ᵀ K_r E0` exactly (`K_r R = 0`), and the elastic mass is the Schur complement
+//!    `M_e = M_EE − M_ER M_RR⁻¹ M_RE`, the mass of the `M`-orthogonal complement of `R`; an
+//!    elastic mode is `r = (E0 − R M_RR⁻¹ M_RE) x`. No eigenvalue threshold decides "rigid".
+//! 2. **Flexibility form.** `K_e`, scaled to a unit diagonal, is factored `K_e = L Lᵀ`, and the
+//!    symmetric eigenproblem of `A = L⁻¹ M_e L⁻ᵀ` gives `μ = 1/ω²`: the low frequencies are its
+//!    dominant eigenvalues and keep full relative accuracy however stiff the wing is.
+//! 3. **Massless directions** only where the model states zeros: then the null space of `M_e`
+//!    is found from the mass-carrier functionals (`crate::assembly::carriers`), which do not
+//!    depend on the mass magnitudes, and condensed out statically — in the coordinates of `A`
+//!    that is the orthogonal complement of `Lᵀ Z`, exact — leaving infinite roots, counted.
 
-use nalgebra::{Cholesky, DMatrix, DVector, Dyn, SymmetricEigen};
+use nalgebra::{Cholesky, DMatrix, QR, SVD, SymmetricEigen};
 
-use crate::error::SolveError;
+use crate::error::{Quantity, RigidMotion, SolveError};
+use crate::model::BasisKind;
 
-/// A pivot of `M_r`'s Cholesky factor below this (relative to the unit mass diagonal the
-/// pencil is scaled to) marks a massless direction: a real wing's smallest mass pivot is many
-/// orders above it, and rounding in a truly massless direction stays many orders below.
-const SINGULAR_PIVOT: f64 = 1e-10;
-/// Eigenvalues ω² below this fraction of the largest one (the determinant sweep uses the same
-/// fraction of its Gershgorin bound) are rigid-body zeros. A rigid-body root is zero in exact
-/// arithmetic and comes out of `C = L⁻¹ K_r L⁻ᵀ` at rounding level, about 1e-16 × λ_max times a
-/// modest condition factor; 1e-11 sits well above that and well below the ratio of the first to
-/// the highest elastic ω² of the wings this tool is for (an elastic mode below it would be a
-/// frequency ratio beyond 3e5). A stiff, badly scaled model can break the second assumption.
-pub(crate) const RIGID_FRACTION: f64 = 1e-11;
-
-/// A symmetric pencil `(M, K)` with `M` positive definite, possibly the static condensation of
-/// the reduced system.
-#[derive(Debug, Clone)]
-pub struct Pencil {
-    m: DMatrix<f64>,
-    k: DMatrix<f64>,
-    /// Cholesky factor of `m`.
-    chol: Cholesky<f64, Dyn>,
-    /// Maps pencil coordinates back to the reduced coordinates `r` (the diagonal scaling, and
-    /// the static condensation when there was one).
-    back: DMatrix<f64>,
-    /// Number of infinite roots removed by condensation.
-    infinite: usize,
-    /// `L⁻¹`, the inverse of the Cholesky factor.
-    l_inv: DMatrix<f64>,
-    /// `C = L⁻¹ K L⁻ᵀ`, computed once.
-    c: DMatrix<f64>,
-}
-
-/// `C = L⁻¹ K L⁻ᵀ`, symmetrized against rounding.
-fn standard(l_inv: &DMatrix<f64>, k: &DMatrix<f64>) -> DMatrix<f64> {
-    let c = l_inv * k * l_inv.transpose();
-    (&c + c.transpose()) * 0.5
-}
-
+/// Singular values of the column-normalized carrier matrix below this fraction of the largest
+/// mark its null space: a geometric threshold (the rows are basis values at mass points, the
+/// columns unit vectors), not a ratio of masses. Exactly dependent rows leave rounding, about
+/// 1e-16; distinct mass points leave O(distance) or more.
+const MASSLESS_RANK: f64 = 1e-10;
 /// Sweep limit of nalgebra's symmetric QR iteration; it converges in a few sweeps per
 /// eigenvalue, so this only stops a pathological input.
 const EIGEN_MAX_ITER: usize = 10_000;
 
-/// Inverse of a lower-triangular matrix by forward substitution, column by column.
-fn lower_inverse(l: &DMatrix<f64>) -> DMatrix<f64> {
-    let n = l.nrows();
-    let mut x = DMatrix::zeros(n, n);
-    for j in 0..n {
-        x[(j, j)] = 1.0 / l[(j, j)];
-        for i in j + 1..n {
-            let mut s = 0.0;
-            for k in j..i {
-                s += l[(i, k)] * x[(k, j)];
-            }
-            x[(i, j)] = -s / l[(i, i)];
+/// A linear combination of reduced coordinates, `(index, coefficient)`.
+type Col = Vec<(usize, f64)>;
+
+/// What the structure of the model says about the reduced pencil, beyond its numbers.
+#[derive(Debug, Clone)]
+pub struct Structure {
+    /// Reduced coordinates whose root-map column touches only `a0`, `ā0`, `b0`, and the rigid
+    /// motion each is.
+    pub rigid: Vec<(usize, RigidMotion)>,
+    /// The spring's functional over the rigid coordinates (same order) when a spring acts.
+    pub spring: Option<Vec<f64>>,
+    /// Whether a spring acts (`spring` is `Some`).
+    pub spring_used: bool,
+    /// Mass-carrier functionals over the reduced coordinates (rows), when the model states
+    /// zeros of mass; `None` when every station interval carries mass in deflection and twist.
+    pub carriers: Option<DMatrix<f64>>,
+    /// For messages: the basis and its function counts.
+    pub basis: BasisKind,
+    pub bending: usize,
+    pub torsion: usize,
+}
+
+impl Structure {
+    /// The structure of a reduction without a spring, for a model that states no zero of mass
+    /// (a pencil built by hand from a basis and a reduction).
+    pub fn plain(red: &crate::boundary::Reduction, basis: &crate::basis::Basis) -> Structure {
+        Structure {
+            rigid: red.rigid().to_vec(),
+            spring: None,
+            spring_used: false,
+            carriers: None,
+            basis: basis.kind(),
+            bending: basis.n_bending(),
+            torsion: basis.n_torsion(),
         }
     }
-    x
+}
+
+/// `out[i][j] = Σ_p Σ_q left_i[p] a[p, q] right_j[q]` for sparse columns.
+fn congruence(a: &DMatrix<f64>, left: &[Col], right: &[Col]) -> DMatrix<f64> {
+    DMatrix::from_fn(left.len(), right.len(), |i, j| {
+        let mut v = 0.0;
+        for &(p, lp) in &left[i] {
+            for &(q, rq) in &right[j] {
+                v += lp * a[(p, q)] * rq;
+            }
+        }
+        v
+    })
+}
+
+/// `Σ_j cols_j ⊗ x.row(j)`: the dense `n × c` matrix whose rows are combined by the sparse
+/// columns (`out[p, :] += coef · x[j, :]` for `(p, coef)` in `cols[j]`).
+fn expand(cols: &[Col], x: &DMatrix<f64>, n: usize) -> DMatrix<f64> {
+    let mut out = DMatrix::zeros(n, x.ncols());
+    for (j, c) in cols.iter().enumerate() {
+        for &(p, coef) in c {
+            for k in 0..x.ncols() {
+                out[(p, k)] += coef * x[(j, k)];
+            }
+        }
+    }
+    out
+}
+
+fn symmetrize(a: DMatrix<f64>) -> DMatrix<f64> {
+    (&a + a.transpose()) * 0.5
+}
+
+fn all_finite(a: &DMatrix<f64>) -> bool {
+    a.iter().all(|v| v.is_finite())
+}
+
+/// The full orthogonal factor `Q` of a Householder QR of `a` (`n × k`, `k ≤ n`): its first `k`
+/// columns span the columns of `a` (when they are independent), the rest the complement.
+fn full_q(a: DMatrix<f64>) -> DMatrix<f64> {
+    let n = a.nrows();
+    let qr = QR::new(a);
+    let mut qt = DMatrix::identity(n, n);
+    qr.q_tr_mul(&mut qt);
+    qt.transpose()
+}
+
+/// The orthonormal complement (columns) of the span of the `k` independent columns of `a`.
+fn complement(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let (n, k) = a.shape();
+    if k == 0 {
+        return DMatrix::identity(n, n);
+    }
+    full_q(a.clone()).columns(k, n - k).into_owned()
+}
+
+/// Right null space of `f` (columns of the result), with columns normalized first so that the
+/// threshold [`MASSLESS_RANK`] is relative and free of the coordinates' units.
+fn null_space(f: &DMatrix<f64>) -> DMatrix<f64> {
+    let (rows, cols) = f.shape();
+    let norms: Vec<f64> = (0..cols)
+        .map(|j| f.column(j).norm())
+        .map(|n| if n > 0.0 && n.is_finite() { n } else { 1.0 })
+        .collect();
+    let mut g = f.clone();
+    for (j, &n) in norms.iter().enumerate() {
+        g.column_mut(j).unscale_mut(n);
+    }
+    // A square matrix with the same singular values and right vectors: the R of a QR when
+    // there are more rows than columns, zero rows added when there are fewer.
+    let sq = if rows >= cols {
+        QR::new(g).r()
+    } else {
+        let mut s = DMatrix::zeros(cols, cols);
+        s.rows_mut(0, rows).copy_from(&g);
+        s
+    };
+    let svd = SVD::new(sq, false, true);
+    let Some(v_t) = svd.v_t else {
+        return DMatrix::identity(cols, cols);
+    };
+    let smax = svd.singular_values.iter().cloned().fold(0.0, f64::max);
+    let null: Vec<usize> = (0..svd.singular_values.len())
+        .filter(|&i| smax == 0.0 || svd.singular_values[i] <= MASSLESS_RANK * smax)
+        .collect();
+    let mut out = DMatrix::zeros(cols, null.len());
+    for (c, &i) in null.iter().enumerate() {
+        for j in 0..cols {
+            out[(j, c)] = v_t[(i, j)] / norms[j];
+        }
+    }
+    out
+}
+
+/// The column rank of `f` by the same geometric threshold (for the rigid motions).
+fn full_column_rank(f: &DMatrix<f64>) -> bool {
+    null_space(f).ncols() == 0
+}
+
+/// The elastic pencil in flexibility form, with the rigid-body modes and everything the
+/// determinant routes need.
+#[derive(Debug, Clone)]
+pub struct Pencil {
+    /// Number of reduced coordinates `r`.
+    n_r: usize,
+    /// Rigid-body modes over `r`, `M_r`-orthonormal (columns).
+    rigid_vectors: DMatrix<f64>,
+    /// `A_c = Qᵀ L⁻¹ M_e L⁻ᵀ Q` (symmetric): eigenvalues `μ = 1/ω²` of the finite elastic roots.
+    flex: DMatrix<f64>,
+    /// `r = to_r · u / √μ` for an eigenvector `u` of `flex`.
+    to_r: DMatrix<f64>,
+    /// The condensed elastic pencil in scaled coordinates, for the LU route:
+    /// `det(M − K/ω²)/det(M) = Π (1 − ω_i²/ω²)`.
+    m: DMatrix<f64>,
+    k: DMatrix<f64>,
+    ln_det_m: f64,
+    /// Infinite roots (massless directions) condensed out.
+    infinite: usize,
 }
 
 /// Eigenvalues in ascending order with their vectors (columns, over the reduced coordinates `r`,
-/// normalized to `rᵀ M_r r = 1`).
+/// normalized to `rᵀ M_r r = 1`); rigid-body modes first, with ω² = 0 exactly.
 #[derive(Debug, Clone)]
 pub struct Eigen {
     pub omega2: Vec<f64>,
@@ -79,157 +197,286 @@ pub struct Eigen {
     pub rigid: Vec<bool>,
 }
 
-impl Pencil {
-    /// Prepare `(M_r, K_r)`: scale symmetrically to a unit mass diagonal (`S M S`, `S K S`, which
-    /// changes neither the roots nor `D(ω)/det(M_r)` but keeps coordinates of different units —
-    /// deflection and twist — from costing digits), then factor; condense massless directions
-    /// when `M_r` is singular.
-    pub fn new(m_r: DMatrix<f64>, k_r: DMatrix<f64>) -> Result<Pencil, SolveError> {
-        let n = m_r.nrows();
-        let scale = (0..n).map(|i| m_r[(i, i)].abs()).fold(0.0, f64::max);
-        if scale <= 0.0 || !scale.is_finite() {
-            return Err(SolveError::NoMass);
+/// Name the massless rigid motion among the columns of `fr` (carriers on the rigid basis).
+fn massless_motion(fr: &DMatrix<f64>, names: &[RigidMotion]) -> RigidMotion {
+    if names.len() == 1 {
+        return names[0];
+    }
+    for (j, &n) in names.iter().enumerate() {
+        if fr.column(j).iter().all(|&v| v == 0.0) {
+            return n;
         }
-        let s: Vec<f64> = (0..n)
-            .map(|i| {
-                let d = m_r[(i, i)];
-                if d > SINGULAR_PIVOT * scale {
-                    1.0 / d.sqrt()
-                } else {
-                    1.0 / scale.sqrt()
+    }
+    RigidMotion::HeaveAndPitch
+}
+
+impl Pencil {
+    /// Split off the rigid modes, form the elastic pencil, condense massless directions and
+    /// factor the flexibility form (see the module documentation).
+    pub fn new(m_r: DMatrix<f64>, k_r: DMatrix<f64>, s: &Structure) -> Result<Pencil, SolveError> {
+        let n = m_r.nrows();
+        if !all_finite(&m_r) {
+            return Err(SolveError::NotFinite(Quantity::MassMatrix));
+        }
+        if !all_finite(&k_r) {
+            return Err(SolveError::NotFinite(Quantity::StiffnessMatrix));
+        }
+        // The rigid span, rotated so that R comes first; E0 is everything else.
+        let rigid_idx: Vec<usize> = s.rigid.iter().map(|r| r.0).collect();
+        let mut r_cols: Vec<Col> = Vec::new();
+        let mut r_names: Vec<RigidMotion> = Vec::new();
+        let mut e_cols: Vec<Col> = Vec::new();
+        match (&s.spring, rigid_idx.as_slice()) {
+            (Some(c), &[i0, i1]) => {
+                let norm = c[0].hypot(c[1]);
+                let (a, b) = (c[0] / norm, c[1] / norm);
+                r_cols.push(vec![(i0, -b), (i1, a)]);
+                r_names.push(RigidMotion::FreeOfSpring);
+                e_cols.push(vec![(i0, a), (i1, b)]);
+            }
+            (Some(_), &[i0]) => e_cols.push(vec![(i0, 1.0)]),
+            _ => {
+                for &(i, name) in &s.rigid {
+                    r_cols.push(vec![(i, 1.0)]);
+                    r_names.push(name);
                 }
-            })
-            .collect();
-        let m_r = DMatrix::from_fn(n, n, |i, j| s[i] * m_r[(i, j)] * s[j]);
-        let k_r = DMatrix::from_fn(n, n, |i, j| s[i] * k_r[(i, j)] * s[j]);
-        let s_diag = DMatrix::from_diagonal(&DVector::from_vec(s));
-        if let Some(chol) = Cholesky::new(m_r.clone()) {
-            let l = chol.l_dirty();
-            let min_pivot = (0..n)
-                .map(|i| l[(i, i)] * l[(i, i)])
-                .fold(f64::MAX, f64::min);
-            if min_pivot > SINGULAR_PIVOT {
-                let l_inv = lower_inverse(&chol.l());
-                let c = standard(&l_inv, &k_r);
-                return Ok(Pencil {
-                    m: m_r,
-                    k: k_r,
-                    chol,
-                    back: s_diag,
-                    infinite: 0,
-                    l_inv,
-                    c,
+            }
+        }
+        e_cols.extend(
+            (0..n)
+                .filter(|i| !rigid_idx.contains(i))
+                .map(|i| vec![(i, 1.0)]),
+        );
+        let n_rigid = r_cols.len();
+
+        // Every rigid motion must carry mass: geometrically (carriers) where the model states
+        // zeros, and the factorization of M_RR in any case.
+        if let Some(f) = &s.carriers
+            && n_rigid > 0
+        {
+            let fr = expand_rows(f, &r_cols);
+            if !full_column_rank(&fr) {
+                return Err(SolveError::MasslessRigidMotion {
+                    motion: massless_motion(&fr, &r_names),
                 });
             }
         }
-        let mut p = Pencil::condensed(m_r, k_r, 1.0)?;
-        p.back = s_diag * p.back;
-        Ok(p)
-    }
+        let m_rr = congruence(&m_r, &r_cols, &r_cols);
+        let m_re = congruence(&m_r, &r_cols, &e_cols);
+        let m_ee = congruence(&m_r, &e_cols, &e_cols);
+        let k_e = symmetrize(congruence(&k_r, &e_cols, &e_cols));
+        let (rigid_vectors, g) = if n_rigid == 0 {
+            (DMatrix::zeros(n, 0), DMatrix::zeros(0, e_cols.len()))
+        } else {
+            let named = |m: &DMatrix<f64>| {
+                let zero: Vec<RigidMotion> = (0..n_rigid)
+                    .filter(|&i| m[(i, i)] <= 0.0)
+                    .map(|i| r_names[i])
+                    .collect();
+                zero.first().copied().unwrap_or(if n_rigid == 1 {
+                    r_names[0]
+                } else {
+                    RigidMotion::HeaveAndPitch
+                })
+            };
+            let chol = Cholesky::new(m_rr.clone()).ok_or(SolveError::MasslessRigidMotion {
+                motion: named(&m_rr),
+            })?;
+            let g = chol.solve(&m_re);
+            // Rigid modes: the rigid columns made M-orthonormal in their order (heave, then
+            // pitch less its heave part), z = L_RR⁻ᵀ: a canonical basis of the subspace.
+            let l_rr = chol.l();
+            let z = l_rr
+                .transpose()
+                .solve_upper_triangular(&DMatrix::identity(n_rigid, n_rigid))
+                .ok_or(SolveError::MasslessRigidMotion {
+                    motion: named(&m_rr),
+                })?;
+            (expand(&r_cols, &z, n), g)
+        };
+        let m_e = symmetrize(&m_ee - m_re.transpose() * &g);
+        let ne = e_cols.len();
+        // Unit stiffness diagonal.
+        let mut d = Vec::with_capacity(ne);
+        for i in 0..ne {
+            let kd = k_e[(i, i)];
+            if !kd.is_finite() {
+                return Err(SolveError::NotFinite(Quantity::StiffnessMatrix));
+            }
+            if kd <= 0.0 {
+                return Err(dependent_of(s));
+            }
+            d.push(1.0 / kd.sqrt());
+        }
+        let k_s = DMatrix::from_fn(ne, ne, |i, j| d[i] * k_e[(i, j)] * d[j]);
+        let m_s = DMatrix::from_fn(ne, ne, |i, j| d[i] * m_e[(i, j)] * d[j]);
+        if !all_finite(&m_s) {
+            return Err(SolveError::NotFinite(Quantity::MassMatrix));
+        }
+        let l = Cholesky::new(k_s.clone())
+            .ok_or_else(|| dependent_of(s))?
+            .l();
 
-    fn condensed(m_r: DMatrix<f64>, k_r: DMatrix<f64>, scale: f64) -> Result<Pencil, SolveError> {
-        let n = m_r.nrows();
-        let eig = SymmetricEigen::new(m_r.clone());
-        let dmax = eig
-            .eigenvalues
-            .iter()
-            .cloned()
-            .fold(0.0, f64::max)
-            .max(scale);
-        let massive: Vec<usize> = (0..n)
-            .filter(|&i| eig.eigenvalues[i] > SINGULAR_PIVOT * dmax)
-            .collect();
-        let massless: Vec<usize> = (0..n)
-            .filter(|&i| eig.eigenvalues[i] <= SINGULAR_PIVOT * dmax)
-            .collect();
-        if massive.is_empty() {
+        // Massless directions (only where the model states zeros), in scaled coordinates.
+        let z_s = match &s.carriers {
+            Some(f) if ne > 0 => {
+                let null = null_space(f);
+                // E0ᵀ N, then x_s = D⁻¹ x.
+                let mut z = DMatrix::zeros(ne, null.ncols());
+                for (j, c) in e_cols.iter().enumerate() {
+                    for &(p, coef) in c {
+                        for k in 0..null.ncols() {
+                            z[(j, k)] += coef * null[(p, k)] / d[j];
+                        }
+                    }
+                }
+                if z.ncols() > 0 {
+                    // Orthonormal columns (the rigid part of N, if any, is dropped by E0ᵀ).
+                    full_q(z.clone()).columns(0, z.ncols()).into_owned()
+                } else {
+                    z
+                }
+            }
+            _ => DMatrix::zeros(ne, 0),
+        };
+        let infinite = z_s.ncols();
+        if ne - infinite == 0 && n_rigid == 0 {
             return Err(SolveError::NoMass);
         }
-        let q1 = eig.eigenvectors.select_columns(&massive);
-        let q2 = eig.eigenvectors.select_columns(&massless);
-        let k11 = q1.tr_mul(&(&k_r * &q1));
-        let k12 = q1.tr_mul(&(&k_r * &q2));
-        let k22 = q2.tr_mul(&(&k_r * &q2));
-        let k22c = Cholesky::new(k22).ok_or(SolveError::MassDeficient {
-            massive: massive.len(),
-            kept: n,
-        })?;
-        // x₂ = −K₂₂⁻¹ K₂₁ x₁ ; back = Q₁ + Q₂ (−K₂₂⁻¹ K₂₁)
-        let g = -k22c.solve(&k12.transpose());
-        let k = &k11 + &k12 * &g;
-        let k = (&k + k.transpose()) * 0.5;
-        let m = DMatrix::from_diagonal(&DVector::from_iterator(
-            massive.len(),
-            massive.iter().map(|&i| eig.eigenvalues[i]),
-        ));
-        let back = &q1 + &q2 * &g;
-        let chol = Cholesky::new(m.clone()).ok_or(SolveError::CondensedNotDefinite)?;
-        let l_inv = lower_inverse(&chol.l());
-        let c = standard(&l_inv, &k);
+        // A = L⁻¹ M_s L⁻ᵀ, restricted to the complement of Lᵀ Z (the static condensation).
+        let x = l
+            .solve_lower_triangular(&m_s)
+            .ok_or_else(|| dependent_of(s))?;
+        let a = symmetrize(
+            l.solve_lower_triangular(&x.transpose())
+                .ok_or_else(|| dependent_of(s))?,
+        );
+        let q = complement(&(l.transpose() * &z_s));
+        let flex = symmetrize(q.transpose() * &a * &q);
+        if !all_finite(&flex) {
+            return Err(SolveError::NotFinite(Quantity::Flexibility));
+        }
+        // r = (E0 − R G) D L⁻ᵀ Q u.
+        let b = l
+            .tr_solve_lower_triangular(&q)
+            .ok_or_else(|| dependent_of(s))?;
+        let db = DMatrix::from_fn(ne, b.ncols(), |i, j| d[i] * b[(i, j)]);
+        let to_r = expand(&e_cols, &db, n) - expand(&r_cols, &(&g * &db), n);
+        // The condensed pencil for the LU route, in the scaled coordinates.
+        let (m, k) = if infinite == 0 {
+            (m_s, k_s)
+        } else {
+            let w = complement(&z_s);
+            let kz = &k_s * &z_s;
+            let kzz = Cholesky::new(z_s.transpose() * &kz).ok_or_else(|| dependent_of(s))?;
+            let k_c = &k_s - &kz * kzz.solve(&kz.transpose());
+            (
+                symmetrize(w.transpose() * &m_s * &w),
+                symmetrize(w.transpose() * k_c * &w),
+            )
+        };
+        let ln_det_m =
+            crate::determinant::lu_determinant(m.clone()).log10 * std::f64::consts::LN_10;
         Ok(Pencil {
+            n_r: n,
+            rigid_vectors,
+            flex,
+            to_r,
             m,
             k,
-            chol,
-            back,
-            infinite: massless.len(),
-            l_inv,
-            c,
+            ln_det_m,
+            infinite,
         })
     }
 
-    /// The (scaled, possibly condensed) mass matrix of the pencil.
+    /// The condensed elastic mass matrix (scaled coordinates) of the LU route.
     pub fn m(&self) -> &DMatrix<f64> {
         &self.m
     }
 
-    /// The stiffness matrix of the pencil, in the coordinates of [`Pencil::m`].
+    /// The condensed elastic stiffness matrix, in the coordinates of [`Pencil::m`].
     pub fn k(&self) -> &DMatrix<f64> {
         &self.k
     }
 
-    /// Number of infinite roots removed by condensation (0 when `M_r` was regular).
+    /// `ln det M` of [`Pencil::m`].
+    pub fn ln_det_m(&self) -> f64 {
+        self.ln_det_m
+    }
+
+    /// Number of infinite roots removed by condensation (0 unless the model states zeros of
+    /// mass).
     pub fn infinite(&self) -> usize {
         self.infinite
     }
 
-    /// Number of finite roots.
+    /// Number of rigid-body modes.
+    pub fn rigid(&self) -> usize {
+        self.rigid_vectors.ncols()
+    }
+
+    /// Number of finite elastic roots.
     pub fn len(&self) -> usize {
-        self.m.nrows()
+        self.flex.nrows()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.m.nrows() == 0
+        self.flex.nrows() == 0
     }
 
-    /// `C = L⁻¹ K L⁻ᵀ`, symmetric, with the same eigenvalues ω² as the pencil.
-    pub fn standard_form(&self) -> &DMatrix<f64> {
-        &self.c
+    /// The condition number of the elastic stiffness in its scaled coordinates (unit diagonal):
+    /// rounding in the pencil moves an eigenvalue `μ_i` by about `ε κ μ_max`, so a frequency
+    /// `ω_i` by about `ε κ (ω_i/ω_1)²` relative. An eigen-decomposition, for checks only.
+    pub fn stiffness_condition(&self) -> f64 {
+        if self.k.nrows() == 0 {
+            return 1.0;
+        }
+        let e = SymmetricEigen::new(self.k.clone()).eigenvalues;
+        let max = e.iter().cloned().fold(f64::MIN, f64::max);
+        let min = e.iter().cloned().fold(f64::MAX, f64::min);
+        max / min
     }
 
-    /// `ln det M` from the Cholesky factor.
-    pub fn ln_det_m(&self) -> f64 {
-        let l = self.chol.l_dirty();
-        (0..self.len()).map(|i| 2.0 * l[(i, i)].ln()).sum()
+    /// The flexibility form `A = Qᵀ L⁻¹ M_e L⁻ᵀ Q`, symmetric, with eigenvalues `1/ω²` of the
+    /// finite elastic roots.
+    pub fn flexibility(&self) -> &DMatrix<f64> {
+        &self.flex
     }
 
-    /// All eigenpairs, ascending, vectors over the reduced coordinates and mass-normalized.
+    /// All eigenpairs: the rigid-body modes (ω = 0) first, then the elastic ones ascending;
+    /// vectors over the reduced coordinates, mass-normalized.
     pub fn eigen(&self) -> Result<Eigen, SolveError> {
-        let se = SymmetricEigen::try_new(self.c.clone(), f64::EPSILON, EIGEN_MAX_ITER)
-            .ok_or(SolveError::NoConvergence)?;
-        let mut order: Vec<usize> = (0..se.eigenvalues.len()).collect();
-        order.sort_by(|&a, &b| se.eigenvalues[a].total_cmp(&se.eigenvalues[b]));
-        let lmax = se.eigenvalues.iter().cloned().fold(0.0, f64::max);
-        let z = se.eigenvectors.select_columns(&order);
-        // r = L⁻ᵀ z
-        let x = self.l_inv.tr_mul(&z);
-        let vectors = &self.back * x;
-        let mut omega2 = Vec::with_capacity(order.len());
-        let mut rigid = Vec::with_capacity(order.len());
-        for &i in &order {
-            let l = se.eigenvalues[i];
-            let is_rigid = l.abs() <= RIGID_FRACTION * lmax || lmax <= 0.0;
-            rigid.push(is_rigid);
-            omega2.push(if is_rigid { 0.0 } else { l.max(0.0) });
+        let nr = self.rigid();
+        let ne = self.len();
+        let mut vectors = DMatrix::zeros(self.n_r, nr + ne);
+        vectors.columns_mut(0, nr).copy_from(&self.rigid_vectors);
+        let mut omega2 = vec![0.0; nr];
+        let mut rigid = vec![true; nr];
+        if ne > 0 {
+            let se = SymmetricEigen::try_new(self.flex.clone(), f64::EPSILON, EIGEN_MAX_ITER)
+                .ok_or(SolveError::NoConvergence)?;
+            let mut order: Vec<usize> = (0..ne).collect();
+            // Descending μ: ascending ω.
+            order.sort_by(|&a, &b| se.eigenvalues[b].total_cmp(&se.eigenvalues[a]));
+            for (k, &i) in order.iter().enumerate() {
+                let mu = se.eigenvalues[i];
+                if !mu.is_finite() {
+                    return Err(SolveError::NotFinite(Quantity::Frequency));
+                }
+                if mu <= 0.0 {
+                    return Err(SolveError::BeyondPrecision { mode: nr + k + 1 });
+                }
+                let v = &self.to_r * se.eigenvectors.column(i) / mu.sqrt();
+                vectors.column_mut(nr + k).copy_from(&v);
+                omega2.push(1.0 / mu);
+                rigid.push(false);
+            }
+        }
+        if !all_finite(&vectors) {
+            return Err(SolveError::NotFinite(Quantity::ModeShape));
+        }
+        if omega2.iter().any(|w| !w.is_finite()) {
+            return Err(SolveError::NotFinite(Quantity::Frequency));
         }
         Ok(Eigen {
             omega2,
@@ -237,4 +484,19 @@ impl Pencil {
             rigid,
         })
     }
+}
+
+fn dependent_of(s: &Structure) -> SolveError {
+    SolveError::DependentFunctions {
+        basis: s.basis,
+        bending: s.bending,
+        torsion: s.torsion,
+    }
+}
+
+/// `f · R` for the sparse columns `R` (rows of `f` are functionals over `r`).
+fn expand_rows(f: &DMatrix<f64>, cols: &[Col]) -> DMatrix<f64> {
+    DMatrix::from_fn(f.nrows(), cols.len(), |i, j| {
+        cols[j].iter().map(|&(p, c)| f[(i, p)] * c).sum()
+    })
 }

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
-use crate::model::{Case, Coupling, Field, FileKind, num};
+use crate::model::{BasisKind, Case, Coupling, Field, FileKind, num};
 
 /// The value that broke a rule, as it is shown.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -345,18 +345,90 @@ pub enum SolveError {
     /// No mass acts on any kept coordinate.
     #[error("no mass acts on the kept coordinates: the mass matrix is zero")]
     NoMass,
-    /// Some coordinates carry neither mass nor stiffness, so static condensation cannot
-    /// remove them.
+    /// A rigid-body motion carries no mass (no wing, point or fuselage inertia moves with it),
+    /// so its frequency is undefined.
     #[error(
-        "the model carries mass in only {massive} of the {kept} kept coordinates and some of the others carry neither mass nor stiffness: keep at most {massive} functions in all, or add mass"
+        "{motion} is a rigid-body motion without mass (no wing, point-mass or fuselage inertia moves with it): give it inertia, or choose the cantilever case"
     )]
-    MassDeficient { massive: usize, kept: usize },
-    /// The condensed mass matrix lost positive definiteness (a numerical failure).
-    #[error("condensed mass matrix is not positive definite")]
-    CondensedNotDefinite,
+    MasslessRigidMotion { motion: RigidMotion },
+    /// The elastic coordinates' stiffness is not positive definite: some combination of the
+    /// functions strains nothing (they are dependent to rounding).
+    #[error(
+        "the {basis} basis with {bending} bending and {torsion} torsion functions is dependent to rounding (a combination strains nothing): keep fewer functions"
+    )]
+    DependentFunctions {
+        basis: BasisKind,
+        bending: usize,
+        torsion: usize,
+    },
+    /// A number the solution needs is not finite (an overflow or a NaN from the model's
+    /// magnitudes).
+    #[error(
+        "{0} is not finite in double precision: the model's magnitudes (units, semispan) overflow it"
+    )]
+    NotFinite(Quantity),
+    /// The highest frequencies lie beyond what double precision resolves next to the lowest.
+    #[error(
+        "mode {mode} lies more than 1e8 times above the first in frequency, beyond double precision: keep fewer functions"
+    )]
+    BeyondPrecision { mode: usize },
     /// The symmetric eigensolver did not converge (a numerical failure).
     #[error("the symmetric eigensolver did not converge")]
     NoConvergence,
+}
+
+/// A rigid-body motion of the airplane, as an error names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RigidMotion {
+    /// Vertical translation (`a0`).
+    Heave,
+    /// Pitch of the fuselage with the root twist (`b0`, and the root slope it moves).
+    Pitch,
+    /// Roll of the fuselage with the root slope (`ā0`, and the root twist it moves).
+    Roll,
+    /// A combination of heave and pitch.
+    HeaveAndPitch,
+    /// The combination of heave and pitch the suspension spring does not restrain.
+    FreeOfSpring,
+}
+
+impl fmt::Display for RigidMotion {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            RigidMotion::Heave => "heave",
+            RigidMotion::Pitch => "pitch",
+            RigidMotion::Roll => "roll",
+            RigidMotion::HeaveAndPitch => "a combination of heave and pitch",
+            RigidMotion::FreeOfSpring => {
+                "the combination of heave and pitch that the suspension spring leaves free"
+            }
+        })
+    }
+}
+
+/// A computed quantity, as an error names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    MassMatrix,
+    StiffnessMatrix,
+    /// The elastic pencil in flexibility form.
+    Flexibility,
+    Frequency,
+    ModeShape,
+    Determinant,
+}
+
+impl fmt::Display for Quantity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Quantity::MassMatrix => "the mass matrix",
+            Quantity::StiffnessMatrix => "the stiffness matrix",
+            Quantity::Flexibility => "the flexibility matrix",
+            Quantity::Frequency => "a natural frequency",
+            Quantity::ModeShape => "a mode shape",
+            Quantity::Determinant => "the determinant D(omega)",
+        })
+    }
 }
 
 /// Why a model has no exact reference (`docs/method.md` §"Exact references").

@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use wingmodes::determinant::Method;
+use wingmodes::model::BasisKind;
 use wingmodes::{Case, Coupling};
 
 /// The exit statuses, for `--help` (the README has the same table).
@@ -73,6 +74,10 @@ pub struct AnalysisArgs {
     /// M, cantilever torsion functions (0..40).
     #[arg(long)]
     pub torsion_modes: Option<usize>,
+    /// cantilever (the paper's functions) | enriched (plus static responses at point masses,
+    /// steps and kinks; the default where the model has point masses or steps)
+    #[arg(long)]
+    pub basis: Option<BasisKind>,
 }
 
 #[derive(Args, Debug)]

@@ -6,6 +6,7 @@ use std::fmt;
 
 use crate::determinant::{SignedLog, SweepNote};
 use crate::exact::Unpaired;
+use crate::solver::Warning;
 use crate::units::hz;
 
 /// Scientific notation from a signed logarithm, with `digits` decimals in the mantissa. It
@@ -47,6 +48,21 @@ impl fmt::Display for SweepNote {
                 f,
                 "found {found} roots but the Sturm count is {expected} below {:.6} Hz",
                 hz(omega_max)
+            ),
+        }
+    }
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Warning::SpringUnused { case } => write!(
+                f,
+                "the suspension spring acts in the symmetric case only: it is not used in the {case} case"
+            ),
+            Warning::SpringNotMoved { coupling } => write!(
+                f,
+                "the suspension spring sits on the elastic axis (e = 0), so the {coupling}-only analysis, which has no heave, does not move it: it is not used"
             ),
         }
     }

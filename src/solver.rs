@@ -8,14 +8,16 @@ use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::assembly::{Layout, Sampled, System, assemble};
-use crate::basis::Basis;
+use crate::assembly::{Layout, Sampled, System, assemble, carriers, has_stated_zeros};
+use crate::basis::{Basis, Enrichment};
 use crate::boundary::{Reduction, reduction};
 use crate::determinant::{self, Method, Sweep};
-use crate::eigen::Pencil;
-use crate::error::{self, FieldError, SolveError, Value};
-use crate::model::{Case, Coupling, Field, Model, Setting, check_mode_count, check_sweep_points};
-use crate::quadrature::Rule;
+use crate::eigen::{Pencil, Structure};
+use crate::error::{self, FieldError, Quantity, SolveError, Value};
+use crate::model::{
+    BasisKind, Case, Coupling, Field, Model, Setting, check_mode_count, check_sweep_points,
+};
+use crate::quadrature::{Panel, Rule};
 use crate::shapes::{self, Shape};
 
 /// Default number of cantilever functions per field when a model does not say.
@@ -26,7 +28,7 @@ pub const DEFAULT_SWEEP_POINTS: usize = 800;
 const AUTO_SWEEP_ROOTS: usize = 5;
 const AUTO_SWEEP_MARGIN: f64 = 1.25;
 
-/// What to solve: root case, coupling and the number of cantilever functions.
+/// What to solve: root case, coupling, the number of cantilever functions and the basis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Analysis {
     pub case: Case,
@@ -35,10 +37,23 @@ pub struct Analysis {
     pub bending_modes: usize,
     /// M, cantilever torsion functions.
     pub torsion_modes: usize,
+    /// The cantilever functions alone, or enriched at point masses and steps.
+    pub basis: BasisKind,
+}
+
+/// The basis a model gets when it does not say: enriched wherever it has point masses (inside
+/// the span) or steps of EI or GJ, else the paper's cantilever functions.
+pub fn default_basis(model: &Model) -> BasisKind {
+    if Enrichment::has_masses_or_steps(model) {
+        BasisKind::Enriched
+    } else {
+        BasisKind::Cantilever
+    }
 }
 
 impl Analysis {
-    /// The model's stored defaults, or symmetric, coupled, N = M = 8.
+    /// The model's stored defaults, or symmetric, coupled, N = M = 8, with
+    /// [`default_basis`].
     pub fn from_model(model: &Model) -> Analysis {
         let a = &model.analysis;
         Analysis {
@@ -46,6 +61,7 @@ impl Analysis {
             coupling: a.coupling.unwrap_or_default(),
             bending_modes: a.bending_modes.unwrap_or(DEFAULT_MODES),
             torsion_modes: a.torsion_modes.unwrap_or(DEFAULT_MODES),
+            basis: a.basis.unwrap_or_else(|| default_basis(model)),
         }
     }
 
@@ -95,6 +111,17 @@ impl Mode {
     }
 }
 
+/// Something a solve did that its reader should know (the text is in [`crate::report`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Warning {
+    /// The model has a suspension spring, but it acts in the symmetric case only
+    /// (`docs/method.md` §"Physical model"): it was not used in this case.
+    SpringUnused { case: Case },
+    /// The spring acts on `y(0) + (eα/cosΛ) φ(0)`, which the kept coordinates do not move
+    /// (torsion only with the spring on the elastic axis): it was not used.
+    SpringNotMoved { coupling: Coupling },
+}
+
 /// Everything one solve produced.
 #[derive(Debug, Clone)]
 pub struct Solution {
@@ -104,6 +131,8 @@ pub struct Solution {
     reduction: Reduction,
     pencil: Pencil,
     modes: Vec<Mode>,
+    warnings: Vec<Warning>,
+    spring_used: bool,
 }
 
 impl Solution {
@@ -170,9 +199,35 @@ impl Solution {
         }
     }
 
-    /// The determinant sweep of this solution.
-    pub fn sweep(&self, omega_max: f64, points: usize, method: Method) -> Sweep {
-        determinant::sweep(&self.pencil, omega_max, points, method)
+    /// The determinant sweep of this solution; a value that is not finite (a sweep range
+    /// whose numbers overflow) is refused.
+    pub fn sweep(
+        &self,
+        omega_max: f64,
+        points: usize,
+        method: Method,
+    ) -> Result<Sweep, SolveError> {
+        let sw = determinant::sweep(&self.pencil, omega_max, points, method);
+        let finite = |d: &determinant::SignedLog| d.sign == 0.0 || d.log10.is_finite();
+        if !sw.det.iter().all(finite) || !sw.roots.iter().all(|w| w.is_finite()) {
+            return Err(SolveError::NotFinite(Quantity::Determinant));
+        }
+        Ok(sw)
+    }
+
+    /// What the reader should know about this solve (an unused spring).
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// Whether the suspension spring acts in this analysis.
+    pub fn spring_used(&self) -> bool {
+        self.spring_used
+    }
+
+    /// The number of rigid-body modes, from the structure of the root conditions.
+    pub fn rigid_count(&self) -> usize {
+        self.pencil.rigid()
     }
 
     /// The shape of mode `i` (0-based) at `points` equally spaced stations.
@@ -186,11 +241,13 @@ impl Solution {
     }
 }
 
-/// Solves models, reusing the basis and its samples while they still fit.
+/// Solves models, reusing the basis and its samples while they still fit: the basis while
+/// its kind, term counts and enrichment (point-mass positions, steps, EI and GJ) are the same,
+/// the samples while the basis and the quadrature panels are.
 #[derive(Default)]
 pub struct Solver {
     basis: Option<Arc<Basis>>,
-    sampled: Option<Arc<Sampled>>,
+    sampled: Option<(Arc<Basis>, Arc<Sampled>)>,
 }
 
 impl Solver {
@@ -198,37 +255,54 @@ impl Solver {
         Solver::default()
     }
 
-    fn basis(&mut self, n: usize, m: usize) -> Arc<Basis> {
+    fn basis(&mut self, model: &Model, a: &Analysis) -> Arc<Basis> {
+        let (n, m) = (a.bending_modes, a.torsion_modes);
+        let enrichment = match a.basis {
+            BasisKind::Enriched => Enrichment::of(model),
+            BasisKind::Cantilever => Enrichment::default(),
+        };
         if let Some(b) = &self.basis
-            && b.n_bending() == n
-            && b.n_torsion() == m
+            && b.kind() == a.basis
+            && b.cantilever_counts() == (n, m)
+            && *b.enrichment() == enrichment
         {
             return b.clone();
         }
-        let b = Arc::new(Basis::cantilever(n, m));
+        let b = Arc::new(match a.basis {
+            BasisKind::Enriched => Basis::enriched(n, m, &enrichment),
+            BasisKind::Cantilever => Basis::cantilever(n, m),
+        });
         self.basis = Some(b.clone());
-        self.sampled = None;
         b
     }
 
-    fn sampled(&mut self, basis: &Basis, xs: &[f64]) -> Arc<Sampled> {
+    fn sampled(&mut self, basis: &Arc<Basis>, model: &Model) -> Arc<Sampled> {
         let k = basis.max_wavenumber();
-        if let Some(s) = &self.sampled
-            && s.rule().fits(xs, k)
+        let panels: Vec<Panel> = match basis.kind() {
+            BasisKind::Enriched => {
+                Rule::enriched_plan(&model.stations, &basis.enrichment().breakpoints(), k)
+            }
+            BasisKind::Cantilever => {
+                let xs: Vec<f64> = model.stations.iter().map(|s| s.x).collect();
+                Rule::plan(&xs, k)
+            }
+        };
+        if let Some((b, s)) = &self.sampled
+            && Arc::ptr_eq(b, basis)
+            && s.rule().fits(&panels)
         {
             return s.clone();
         }
-        let s = Arc::new(Sampled::new(basis, Rule::new(xs, k)));
-        self.sampled = Some(s.clone());
+        let s = Arc::new(Sampled::new(basis, Rule::from_panels(panels)));
+        self.sampled = Some((basis.clone(), s.clone()));
         s
     }
 
     /// Solve a (validated) model.
     pub fn solve(&mut self, model: &Model, analysis: &Analysis) -> Result<Solution, SolveError> {
         analysis.check().map_err(SolveError::Settings)?;
-        let basis = self.basis(analysis.bending_modes, analysis.torsion_modes);
-        let xs: Vec<f64> = model.stations.iter().map(|s| s.x).collect();
-        let sampled = self.sampled(&basis, &xs);
+        let basis = self.basis(model, analysis);
+        let sampled = self.sampled(&basis, model);
         let system = assemble(model, &basis, &sampled, analysis.case);
         let red = reduction(
             system.layout(),
@@ -237,7 +311,17 @@ impl Solver {
             model.sweep(),
             model.semispan,
         )?;
-        let pencil = Pencil::new(red.reduce(system.m()), red.reduce(system.k()))?;
+        let (spring, warnings) = spring_on_rigid(model, analysis, &red, system.layout());
+        let structure = Structure {
+            rigid: red.rigid().to_vec(),
+            spring_used: spring.is_some(),
+            spring,
+            carriers: has_stated_zeros(model).then(|| carriers(model, &basis, &sampled) * red.t()),
+            basis: analysis.basis,
+            bending: basis.n_bending(),
+            torsion: basis.n_torsion(),
+        };
+        let pencil = Pencil::new(red.reduce(system.m()), red.reduce(system.k()), &structure)?;
         let eig = pencil.eigen()?;
         let tips = shapes::tip_rows(&basis, system.layout());
         let q_all = red.t() * &eig.vectors;
@@ -267,8 +351,53 @@ impl Solver {
             reduction: red,
             pencil,
             modes,
+            warnings,
+            spring_used: structure.spring_used,
         })
     }
+}
+
+/// The spring's functional `g = a0 + (eα/cosΛ) b0` on the rigid reduced coordinates, when the
+/// spring acts (symmetric case, and the kept coordinates move `g`), and the warnings for a
+/// spring that does not.
+fn spring_on_rigid(
+    model: &Model,
+    a: &Analysis,
+    red: &Reduction,
+    layout: Layout,
+) -> (Option<Vec<f64>>, Vec<Warning>) {
+    let sp = &model.suspension;
+    if sp.stiffness == 0.0 {
+        return (None, Vec::new());
+    }
+    if a.case != Case::Symmetric {
+        return (None, vec![Warning::SpringUnused { case: a.case }]);
+    }
+    let g = [(Layout::A0, 1.0), (layout.b0(), sp.e / model.sweep().cos())];
+    let c: Vec<f64> = red
+        .rigid()
+        .iter()
+        .map(|&(j, _)| {
+            red.columns()[j]
+                .iter()
+                .map(|&(p, t)| {
+                    g.iter()
+                        .filter(|(q, _)| *q == p)
+                        .map(|(_, v)| t * v)
+                        .sum::<f64>()
+                })
+                .sum()
+        })
+        .collect();
+    if c.iter().all(|&v| v == 0.0) {
+        return (
+            None,
+            vec![Warning::SpringNotMoved {
+                coupling: a.coupling,
+            }],
+        );
+    }
+    (Some(c), Vec::new())
 }
 
 /// Solve once without keeping a cache.

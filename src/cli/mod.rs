@@ -9,7 +9,7 @@ pub mod verify;
 pub mod workbench;
 
 use wingmodes::error::FieldError;
-use wingmodes::model::{Field, Setting};
+use wingmodes::model::{BasisKind, Field, Setting};
 use wingmodes::{Analysis, Model, Solution, Solver};
 
 use crate::AnalysisArgs;
@@ -94,16 +94,22 @@ pub fn load(args: &AnalysisArgs) -> Result<Loaded, Failure> {
     if let Some(m) = args.torsion_modes {
         analysis.torsion_modes = m;
     }
+    if let Some(b) = args.basis {
+        analysis.basis = b;
+    }
     // The model's own defaults were validated with it: what fails here came from a flag.
     analysis.check().map_err(|e| usage(field_message(&e)))?;
     Ok(Loaded { model, analysis })
 }
 
-/// Solve, turning a solver refusal into the one-line message.
+/// Solve, turning a solver refusal into the one-line message; the solution's warnings go to
+/// standard error.
 pub fn solve(l: &Loaded) -> Result<Solution, String> {
-    Solver::new()
+    let sol = Solver::new()
         .solve(&l.model, &l.analysis)
-        .map_err(|e| format!("{}: {e}", l.model.name))
+        .map_err(|e| format!("{}: {e}", l.model.name))?;
+    warn(&sol);
+    Ok(sol)
 }
 
 /// Write a command's output to standard output. A reader that goes away early (`| head`) ends
@@ -196,7 +202,41 @@ pub fn header(l: &Loaded, sol: Option<&Solution>) -> String {
         .map(|s| format!(", {} coordinates", s.reduction().len()))
         .unwrap_or_default();
     format!(
-        "model: {}{units}\nanalysis: {}, {}, N = {}, M = {}{coords}, sweep {} deg",
-        l.model.name, a.case, a.coupling, a.bending_modes, a.torsion_modes, l.model.sweep_deg
+        "model: {}{units}\nanalysis: {}, {}, N = {}, M = {}, {}{coords}, sweep {} deg",
+        l.model.name,
+        a.case,
+        a.coupling,
+        a.bending_modes,
+        a.torsion_modes,
+        basis_text(a.basis, sol),
+        l.model.sweep_deg
     )
+}
+
+/// "cantilever basis", or "enriched basis (+3 bending, +2 twist functions)".
+pub fn basis_text(kind: BasisKind, sol: Option<&Solution>) -> String {
+    match (kind, sol) {
+        (BasisKind::Enriched, Some(s)) => {
+            let b = s.basis();
+            let (n, m) = b.cantilever_counts();
+            format!(
+                "enriched basis (+{} bending, +{} twist functions)",
+                b.n_bending() - n,
+                b.n_torsion() - m
+            )
+        }
+        (k, _) => format!("{k} basis"),
+    }
+}
+
+/// Print the solution's warnings on standard error, one line each.
+pub fn warn(sol: &Solution) {
+    for w in sol.warnings() {
+        note(&format!("wingmodes: warning: {w}"));
+    }
+}
+
+/// The solution's warnings as JSON strings.
+pub fn warnings_json(sol: &Solution) -> Vec<String> {
+    sol.warnings().iter().map(|w| w.to_string()).collect()
 }

@@ -104,6 +104,10 @@ fn to_json(l: &Loaded, sol: &wingmodes::Solution, with_shapes: bool) -> serde_js
         "coupling": l.analysis.coupling.as_str(),
         "bending_modes": l.analysis.bending_modes,
         "torsion_modes": l.analysis.torsion_modes,
+        "basis": l.analysis.basis.as_str(),
+        "rigid_modes": sol.rigid_count(),
+        "infinite_roots": sol.infinite_roots(),
+        "warnings": super::warnings_json(sol),
         "modes": modes,
     })
 }

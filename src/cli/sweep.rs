@@ -16,7 +16,9 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     let omega_max = sol
         .omega_max(&l.model, args.omega_max)
         .map_err(|e| usage(field_message(&e)))?;
-    let sw = sol.sweep(omega_max, points, args.method);
+    let sw = sol
+        .sweep(omega_max, points, args.method)
+        .map_err(|e| format!("{}: {e}", l.model.name))?;
     let mut text = String::with_capacity(40 * points);
     text.push_str("omega_rad_s,frequency_hz,det\n");
     for (w, d) in sw.omega.iter().zip(&sw.det) {
@@ -25,11 +27,12 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     super::emit(&text)?;
     let roots: Vec<String> = sw.roots.iter().map(|w| format!("{:.6}", hz(*w))).collect();
     let mut note = format!(
-        "# {} roots below {:.6} Hz (Sturm count {}, {} rigid): {} Hz",
+        "# {} roots below {:.6} Hz (Sturm count {}, {} rigid; {}): {} Hz",
         sw.roots.len(),
         hz(omega_max),
         sw.expected,
         sw.rigid,
+        super::basis_text(l.analysis.basis, Some(&sol)),
         roots.join(", ")
     );
     for n in &sw.notes {

@@ -78,7 +78,7 @@ pub use save::{
     save_as_target,
 };
 pub use schema::{
-    Aero, AnalysisDefaults, Case, Coupling, DEFAULT_FLUTTER_MODES, DEFAULT_LIFT_SLOPE,
+    Aero, AnalysisDefaults, BasisKind, Case, Coupling, DEFAULT_FLUTTER_MODES, DEFAULT_LIFT_SLOPE,
     DEFAULT_SPEED_POINTS, Fuselage, Model, PointMass, Station, Suspension,
 };
 pub use validate::{

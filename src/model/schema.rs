@@ -124,6 +124,59 @@ impl fmt::Display for Coupling {
     }
 }
 
+/// Which functions expand the wing: the paper's cantilever modes alone, or those plus the
+/// static responses of the clamped beam at every point mass, stiffness step and kink
+/// (`docs/method.md` §"Enrichment for concentrated masses and steps").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum BasisKind {
+    /// The cantilever modes of the note (and the rigid terms).
+    #[default]
+    Cantilever,
+    /// The cantilever modes plus the static deflection and twist under unit loads at the point
+    /// masses and under unit moments and torques at the steps.
+    Enriched,
+}
+
+impl BasisKind {
+    pub const ALL: [BasisKind; 2] = [BasisKind::Cantilever, BasisKind::Enriched];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            BasisKind::Cantilever => "cantilever",
+            BasisKind::Enriched => "enriched",
+        }
+    }
+
+    /// The other kind (the workbench toggles between the two).
+    pub fn next(self) -> BasisKind {
+        match self {
+            BasisKind::Cantilever => BasisKind::Enriched,
+            BasisKind::Enriched => BasisKind::Cantilever,
+        }
+    }
+}
+
+impl std::str::FromStr for BasisKind {
+    type Err = ParseNameError;
+    fn from_str(s: &str) -> Result<BasisKind, ParseNameError> {
+        BasisKind::ALL
+            .into_iter()
+            .find(|c| c.as_str() == s)
+            .ok_or_else(|| ParseNameError {
+                what: "basis",
+                got: s.to_string(),
+                expected: "cantilever or enriched",
+            })
+    }
+}
+
+impl fmt::Display for BasisKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// Properties per unit span at one station `x = ξ = x/L`. The quantities by name are
 /// [`super::StationField`]; [`Station::get`] and [`Station::set`] reach them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -236,6 +289,8 @@ pub struct AnalysisDefaults {
     pub case: Option<Case>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coupling: Option<Coupling>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub basis: Option<BasisKind>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bending_modes: Option<usize>,
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -107,6 +107,9 @@ fn write_analysis(out: &mut String, a: &AnalysisDefaults) {
     if let Some(c) = a.coupling {
         let _ = writeln!(out, "  coupling: {c}");
     }
+    if let Some(b) = a.basis {
+        let _ = writeln!(out, "  basis: {b}");
+    }
     if let Some(n) = a.bending_modes {
         let _ = writeln!(out, "  bending_modes: {n}");
     }

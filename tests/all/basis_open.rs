@@ -4,7 +4,7 @@
 use wingmodes::assembly::{Sampled, assemble};
 use wingmodes::basis::{Basis, Jet, ShapeFunction};
 use wingmodes::boundary::reduction;
-use wingmodes::eigen::Pencil;
+use wingmodes::eigen::{Pencil, Structure};
 use wingmodes::exact::cantilever_bending;
 use wingmodes::model::{Case, Coupling, Model};
 use wingmodes::quadrature::Rule;
@@ -55,7 +55,8 @@ fn a_polynomial_basis_gives_upper_bounds_that_converge() {
         let sampled = Sampled::new(&basis, Rule::new(&[0.0, 1.0], basis.max_wavenumber()));
         let sys = assemble(&model, &basis, &sampled, Case::Cantilever);
         let red = reduction(sys.layout(), Case::Cantilever, Coupling::Bending, 0.0, 1.0).unwrap();
-        let eig = Pencil::new(red.reduce(sys.m()), red.reduce(sys.k()))
+        let structure = Structure::plain(&red, &basis);
+        let eig = Pencil::new(red.reduce(sys.m()), red.reduce(sys.k()), &structure)
             .unwrap()
             .eigen()
             .unwrap();

@@ -169,14 +169,21 @@ fn solve_shapes_adds_101_points_per_mode() {
 
 #[test]
 fn solve_table_has_one_row_per_mode() {
-    let out = stdout(&wingmodes(&["solve", "models/transport_wing.yaml"]));
-    assert!(out.contains("generic transport wing with engine"));
-    let rows: Vec<&str> = out
-        .lines()
-        .filter(|l| l.contains("elastic") || l.contains("rigid"))
-        .collect();
+    let rows = |extra: &[&str]| {
+        let mut args = vec!["solve", "models/transport_wing.yaml"];
+        args.extend(extra);
+        let out = stdout(&wingmodes(&args));
+        assert!(out.contains("generic transport wing with engine"));
+        out.lines()
+            .filter(|l| l.contains("elastic") || l.contains("rigid"))
+            .count()
+    };
     // symmetric: a0, a1..a10, b0, b1..b8
-    assert_eq!(rows.len(), 1 + 10 + 1 + 8);
+    assert_eq!(rows(&["--basis", "cantilever"]), 1 + 10 + 1 + 8);
+    // enriched (the default, for the engine): a force at the engine and at the nine interior
+    // stations where the slope of EI changes; a torque at the engine and nine distributed
+    // torques at the kinks of GJ.
+    assert_eq!(rows(&[]), 1 + 10 + 10 + 1 + 8 + 10);
 }
 
 #[test]

@@ -14,12 +14,33 @@ pub fn model(name: &str) -> Model {
     Model::load(&model_path(name)).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// Solve with the model's default basis (enriched where it has point masses or steps).
 pub fn run(model: &Model, case: Case, coupling: Coupling, n: usize, m: usize) -> Solution {
+    run_with(
+        model,
+        case,
+        coupling,
+        n,
+        m,
+        wingmodes::solver::default_basis(model),
+    )
+}
+
+/// Solve with the given basis.
+pub fn run_with(
+    model: &Model,
+    case: Case,
+    coupling: Coupling,
+    n: usize,
+    m: usize,
+    basis: wingmodes::model::BasisKind,
+) -> Solution {
     let a = Analysis {
         case,
         coupling,
         bending_modes: n,
         torsion_modes: m,
+        basis,
     };
     solve(model, &a).unwrap_or_else(|e| panic!("{e}"))
 }

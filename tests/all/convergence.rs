@@ -2,25 +2,41 @@
 //! (nested bases: Cauchy interlacing), for every mode of every case.
 
 use crate::common::*;
-use wingmodes::{Case, Coupling};
+use wingmodes::{Case, Coupling, Solution};
+
+/// How far rounding may move mode `k`'s frequency, relative: the flexibility form's
+/// eigenvalues `μ = 1/ω²` carry errors of about `ε κ μ_max` (κ the condition number of the
+/// scaled elastic stiffness), so `ω_k` moves by about `½ ε κ (ω_k/ω_1)²`; a factor 8 covers the
+/// rounding of assembly and of the eigensolver, and 1e-10 the quadrature, whose panels change
+/// with the number of terms. The enriched basis is nearly dependent (κ up to about 1e7 on the
+/// shipped models), so its highest modes need the most room; its lowest need 1e-10.
+pub fn rounding(s: &Solution, k: usize) -> f64 {
+    let el: Vec<f64> = s.elastic().map(|m| m.omega).collect();
+    let (Some(&w1), Some(&wk)) = (el.first(), s.modes().get(k).map(|m| &m.omega)) else {
+        return 1e-10;
+    };
+    let kappa = s.pencil().stiffness_condition();
+    1e-10 + 4.0 * f64::EPSILON * kappa * (wk / w1).powi(2)
+}
 
 #[track_caller]
 fn monotone(model: &wingmodes::Model, case: Case, coupling: Coupling, max: usize) {
-    let mut prev: Option<Vec<f64>> = None;
+    let mut prev: Option<Solution> = None;
     for n in 1..=max {
         for (nb, nt) in [(n, n.saturating_sub(1).max(1)), (n, n)] {
             let s = run(model, case, coupling, nb, nt);
-            let w: Vec<f64> = s.modes().iter().map(|m| m.omega).collect();
             if let Some(p) = &prev {
-                for (k, (a, b)) in w.iter().zip(p).enumerate() {
+                for (k, (a, b)) in s.modes().iter().zip(p.modes()).enumerate() {
+                    let (a, b) = (a.omega, b.omega);
+                    let tol = rounding(&s, k).max(rounding(p, k));
                     assert!(
-                        *a <= b * (1.0 + 1e-10) + 1e-9,
-                        "{case} {coupling} N={nb} M={nt}: mode {} rose from {b} to {a}",
+                        a <= b * (1.0 + tol) + 1e-9,
+                        "{case} {coupling} N={nb} M={nt}: mode {} rose from {b} to {a} (tolerance {tol:.1e})",
                         k + 1
                     );
                 }
             }
-            prev = Some(w);
+            prev = Some(s);
         }
     }
 }
@@ -61,6 +77,7 @@ fn a_study_can_hold_one_count_and_step_the_other() {
         coupling: Coupling::Coupled,
         bending_modes: 5,
         torsion_modes: 2,
+        basis: wingmodes::model::BasisKind::Cantilever,
     };
     let terms = [1, 3, 6];
     for (vary, n_of, m_of) in [

@@ -54,7 +54,7 @@ fn roots_on_the_determinant_are_the_eigenvalues() {
                 8,
             );
             let wmax = s.auto_omega_max();
-            let sw = s.sweep(wmax, 400, method);
+            let sw = s.sweep(wmax, 400, method).unwrap();
             let eig: Vec<f64> = s
                 .elastic()
                 .map(|m| m.omega)
@@ -93,7 +93,7 @@ fn close_roots_between_two_sweep_points_are_found_and_reported() {
     let eig: Vec<f64> = s.elastic().map(|m| m.omega).collect();
     // 20 points up to 30 rad/s: both roots (3.516, 3.551) fall in one step, no sign change.
     for method in [Method::Tridiagonal, Method::Lu] {
-        let sw = s.sweep(30.0, 20, method);
+        let sw = s.sweep(30.0, 20, method).unwrap();
         let want: Vec<f64> = eig.iter().cloned().filter(|&w| w <= 30.0).collect();
         assert_eq!(sw.roots.len(), want.len(), "{method:?}");
         for (r, e) in sw.roots.iter().zip(&want) {
@@ -114,7 +114,7 @@ fn close_roots_between_two_sweep_points_are_found_and_reported() {
 fn a_repeated_root_touches_zero_and_is_counted_twice() {
     let model = close_pair(1.0);
     let s = run(&model, Case::Cantilever, Coupling::Coupled, 3, 3);
-    let sw = s.sweep(10.0, 50, Method::Tridiagonal);
+    let sw = s.sweep(10.0, 50, Method::Tridiagonal).unwrap();
     let near: Vec<f64> = sw
         .roots
         .iter()

@@ -233,6 +233,7 @@ fn settings_that_leave_no_coordinate_are_refused_with_the_reason() {
         coupling,
         bending_modes: n,
         torsion_modes: m,
+        basis: wingmodes::model::BasisKind::Cantilever,
     };
     let e = solve(&model, &a(Case::Symmetric, Coupling::Torsion, 4, 4)).unwrap_err();
     assert!(e.to_string().contains("sweep_deg = 0"), "{e}");

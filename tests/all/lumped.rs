@@ -85,6 +85,7 @@ fn singular_mass_matrix_is_condensed_and_converges_to_the_flexibility_solution()
             coupling: Coupling::Coupled,
             bending_modes: n,
             torsion_modes: n,
+            basis: wingmodes::model::BasisKind::Cantilever,
         };
         let s = solve(&model, &a).unwrap();
         // 3 masses × (deflection, twist) = 6 mass degrees of freedom.
@@ -135,20 +136,23 @@ fn singular_mass_matrix_is_condensed_and_converges_to_the_flexibility_solution()
         }
         prev = Some(all);
         // The determinant of the condensed pencil has its zeros at the same roots.
-        let sw = s.sweep(
-            1.1 * s.modes().last().unwrap().omega,
-            300,
-            Default::default(),
-        );
+        let sw = s
+            .sweep(
+                1.1 * s.modes().last().unwrap().omega,
+                300,
+                Default::default(),
+            )
+            .unwrap();
         assert_eq!(sw.roots.len(), 6);
     }
 }
 
 #[test]
-fn coordinates_with_neither_mass_nor_stiffness_are_refused() {
-    // Symmetric free-free with no fuselage and only tip mass: heave a0 has mass, but a torsion
-    // function set with Im = 0 everywhere and no twist inertia still has stiffness, so it is
-    // condensed; a model is refused only when a direction has no mass and no stiffness.
+fn a_rigid_motion_without_mass_is_refused_by_name() {
+    // Symmetric, no fuselage, point masses without polar inertia on an unswept massless wing:
+    // heave has mass, but the rigid pitch (the root twist b0) moves no inertia at all. The
+    // massless twist functions alone would be condensed; a massless rigid motion has no
+    // frequency and is refused, naming it.
     let mut model = stick();
     for p in &mut model.point_masses {
         p.im = 0.0;
@@ -158,9 +162,33 @@ fn coordinates_with_neither_mass_nor_stiffness_are_refused() {
         coupling: Coupling::Coupled,
         bending_modes: 4,
         torsion_modes: 2,
+        basis: wingmodes::model::BasisKind::Cantilever,
     };
-    match solve(&model, &a) {
-        Ok(s) => assert!(s.modes().iter().all(|m| m.omega.is_finite())),
-        Err(e) => assert!(e.to_string().contains("neither mass nor stiffness"), "{e}"),
+    let e = solve(&model, &a).unwrap_err();
+    assert_eq!(
+        e,
+        wingmodes::SolveError::MasslessRigidMotion {
+            motion: wingmodes::error::RigidMotion::Pitch
+        }
+    );
+    assert!(
+        e.to_string()
+            .starts_with("pitch is a rigid-body motion without mass"),
+        "{e}"
+    );
+    // Both bases, and the cantilever case (no rigid motion) solves: the twist functions are
+    // all massless and condensed, the three bending modes remain.
+    for basis in wingmodes::model::BasisKind::ALL {
+        let s = solve(
+            &model,
+            &Analysis {
+                case: Case::Cantilever,
+                basis,
+                ..a
+            },
+        )
+        .unwrap();
+        assert_eq!(s.modes().len(), 3, "{basis}");
+        assert!(s.modes().iter().all(|m| m.content() == "bending"));
     }
 }

@@ -192,7 +192,12 @@ fn deleting_a_station_removes_exactly_its_line() {
         let out = patched(&text, &old, &new);
         let (removed, added) = diff(&text, &out);
         assert_eq!((removed.len(), added.len()), (1, 0), "{name}");
-        assert!(removed[0].contains("x: 0.1,"), "{name}");
+        let x = format!("x: {},", wingmodes::model::num(old.stations[1].x));
+        assert!(
+            removed[0].contains(&x),
+            "{name}: {} should hold {x}",
+            removed[0]
+        );
     }
 }
 

@@ -620,14 +620,21 @@ impl App {
 
     /// Solve the current model; on failure keep the last good solution and say why.
     pub(super) fn resolve(&mut self) -> Result<(), SolveError> {
-        match self.solver.solve(&self.model, &self.analysis) {
-            Ok(sol) => {
+        let solved = self
+            .solver
+            .solve(&self.model, &self.analysis)
+            .and_then(|sol| {
                 // The model's own sweep settings were validated when it was loaded or edited.
                 let wmax = sol
                     .omega_max(&self.model, None)
                     .unwrap_or_else(|_| sol.auto_omega_max());
                 let points = sweep_points(&self.model, None).unwrap_or(DEFAULT_SWEEP_POINTS);
-                self.sweep = Some(sol.sweep(wmax, points, Method::Tridiagonal));
+                let sweep = sol.sweep(wmax, points, Method::Tridiagonal)?;
+                Ok((sol, sweep))
+            });
+        match solved {
+            Ok((sol, sweep)) => {
+                self.sweep = Some(sweep);
                 self.selected = self.selected.min(sol.modes().len().saturating_sub(1));
                 self.solution = Some(sol);
                 self.solve_error = None;

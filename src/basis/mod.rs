@@ -6,9 +6,14 @@
 //! clamped-root geometry (`y(0) = y'(0) = 0` for deflection, `φ(0) = 0` for twist), so that the
 //! root motion is carried by the rigid coordinates alone; [`Basis::new`] checks it.
 
+pub mod enrichment;
+
 use std::f64::consts::PI;
 
+pub use enrichment::Enrichment;
+
 use crate::error::BasisError;
+use crate::model::BasisKind;
 use crate::roots::newton;
 
 /// Value and first two derivatives with respect to ξ = x/L.
@@ -170,11 +175,17 @@ const ROOT_TOLERANCE: f64 = 1e-12;
 pub struct Basis {
     bending: Vec<Box<dyn ShapeFunction>>,
     torsion: Vec<Box<dyn ShapeFunction>>,
+    kind: BasisKind,
+    /// The enrichment the functions after the cantilever ones came from (empty otherwise).
+    enrichment: Enrichment,
+    /// Cantilever bending and torsion modes among the functions (they come first).
+    cantilever: (usize, usize),
 }
 
 impl std::fmt::Debug for Basis {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Basis")
+            .field("kind", &self.kind)
             .field("bending", &self.bending.len())
             .field("torsion", &self.torsion.len())
             .finish()
@@ -191,7 +202,39 @@ impl Basis {
             torsion: (1..=m)
                 .map(|i| Box::new(CantileverTorsion::new(i)) as Box<dyn ShapeFunction>)
                 .collect(),
+            kind: BasisKind::Cantilever,
+            enrichment: Enrichment::default(),
+            cantilever: (n, m),
         }
+    }
+
+    /// N cantilever bending and M torsion modes followed by the static responses of
+    /// `enrichment` (`docs/method.md` §"Enrichment for concentrated masses and steps"): unit
+    /// forces, then unit moments, among the bending functions; unit torques among the twist
+    /// functions. Adding cantilever modes only adds functions, so the bases are nested.
+    pub fn enriched(n: usize, m: usize, enrichment: &Enrichment) -> Basis {
+        let mut b = Basis::cantilever(n, m);
+        let (bend, twist) = enrichment.functions();
+        b.bending.extend(bend);
+        b.torsion.extend(twist);
+        b.kind = BasisKind::Enriched;
+        b.enrichment = enrichment.clone();
+        b
+    }
+
+    /// Which kind of basis this is.
+    pub fn kind(&self) -> BasisKind {
+        self.kind
+    }
+
+    /// The enrichment of an enriched basis (empty for the cantilever one).
+    pub fn enrichment(&self) -> &Enrichment {
+        &self.enrichment
+    }
+
+    /// The numbers (N, M) of cantilever bending and torsion modes among the functions.
+    pub fn cantilever_counts(&self) -> (usize, usize) {
+        self.cantilever
     }
 
     /// Any functions that meet the clamped-root contract (see the module documentation).
@@ -210,7 +253,13 @@ impl Basis {
                 return Err(BasisError::TorsionRoot(f.label()));
             }
         }
-        Ok(Basis { bending, torsion })
+        Ok(Basis {
+            bending,
+            torsion,
+            kind: BasisKind::Cantilever,
+            enrichment: Enrichment::default(),
+            cantilever: (0, 0),
+        })
     }
 
     pub fn n_bending(&self) -> usize {

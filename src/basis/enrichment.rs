@@ -1,0 +1,719 @@
+//! Static responses of the clamped beam, the functions that enrich the expansion at point
+//! masses and stiffness steps
+//! (`docs/method.md` §"Enrichment for concentrated masses and steps").
+//!
+//! A point mass makes the shear jump (and, through its inertia, the torque), and a step in
+//! EI or GJ makes the curvature or the twist rate jump: kinks that smooth cantilever modes
+//! follow only slowly. The deflection of the clamped beam under a unit force at the mass (or a
+//! unit moment at an EI step) and its twist under a unit torque have exactly those kinks, and
+//! they are computed from the wing's own EI(ξ) and GJ(ξ), which are linear between stations,
+//! so every integral is elementary ([`InverseMoments`]).
+//!
+//! Where the slope of EI or GJ changes at a station (every interior station of a tapered wing
+//! given by a table), the mode's curvature `M/EI` has a jump in its derivative, and its twist
+//! rate `T/GJ` too: kinks one order weaker, which smooth functions also follow only
+//! algebraically (on `models/transport_wing.yaml` they held the fifth mode at 2.6e-5 from the
+//! finite-element reference at N = M = 16). The deflection under a unit force at such a station
+//! has the bending kink, and the twist under a unit torque distributed uniformly inboard of it
+//! (`t' = (ξs − ξ)₊/GJ`) the twist one; with them the fifth mode comes to 6e-6.
+
+use super::{Jet, ShapeFunction};
+use crate::model::{Model, num};
+
+/// Largest `|z| = |r u|` for which the power series of `∫ t^j/(1 + r t)` is used; beyond it
+/// the closed form through `ln(1 + z)` has no cancellation to fear.
+const SERIES_LIMIT: f64 = 0.5;
+/// Terms of the series at most: with `|z| ≤ ½` it has converged to 1e-17 long before.
+const SERIES_TERMS: usize = 200;
+/// Wavenumber a static response reports for sizing the quadrature: it is a low-degree
+/// function of ξ (times logarithms where the stiffness varies), smooth between its kinks.
+const STATIC_WAVENUMBER: f64 = 2.0;
+
+/// `∫₀^u t^j / (p (1 + r t)) dt` for j = 0, 1, 2: the series `(u^{j+1}/p) Σ (−z)^n/(j+n+1)`
+/// with `z = r u` while `|z| ≤ ½`, the closed form through `ln(1 + z)` beyond.
+fn partial(p: f64, r: f64, u: f64) -> [f64; 3] {
+    let z = r * u;
+    if z.abs() <= SERIES_LIMIT {
+        let mut out = [0.0; 3];
+        for (j, o) in out.iter_mut().enumerate() {
+            let mut term = 1.0;
+            let mut sum = 0.0;
+            for n in 0..SERIES_TERMS {
+                let add = term / (j + n + 1) as f64;
+                sum += add;
+                if add.abs() <= 1e-17 * sum.abs() {
+                    break;
+                }
+                term *= -z;
+            }
+            *o = sum * u.powi(j as i32 + 1) / p;
+        }
+        out
+    } else {
+        let l = z.ln_1p();
+        [
+            l / (r * p),
+            (u / r - l / (r * r)) / p,
+            (u * u / (2.0 * r) - u / (r * r) + l / (r * r * r)) / p,
+        ]
+    }
+}
+
+/// `F_k(ξ) = ∫₀^ξ s^k / P(s) ds`, k = 0, 1, 2, for a positive `P` linear between stations
+/// (a repeated station is a step of `P`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InverseMoments {
+    /// Start of each interval of positive length.
+    start: Vec<f64>,
+    /// Its length.
+    len: Vec<f64>,
+    /// `P` at its start and at its end.
+    ends: Vec<(f64, f64)>,
+    /// `F_k` at its start.
+    cum: Vec<[f64; 3]>,
+}
+
+impl InverseMoments {
+    /// From station coordinates `x` (non-decreasing, 0 to 1) and the values `p > 0` at them.
+    pub fn new(x: &[f64], p: &[f64]) -> InverseMoments {
+        let mut m = InverseMoments {
+            start: Vec::new(),
+            len: Vec::new(),
+            ends: Vec::new(),
+            cum: Vec::new(),
+        };
+        let mut acc = [0.0; 3];
+        for i in 0..x.len().saturating_sub(1).min(p.len().saturating_sub(1)) {
+            let (a, b) = (x[i], x[i + 1]);
+            let h = b - a;
+            if h <= 0.0 {
+                continue;
+            }
+            m.start.push(a);
+            m.len.push(h);
+            m.ends.push((p[i], p[i + 1]));
+            m.cum.push(acc);
+            let whole = m.within(m.start.len() - 1, h);
+            for (a, w) in acc.iter_mut().zip(whole) {
+                *a += w;
+            }
+        }
+        m
+    }
+
+    /// `∫_a^{a+u} s^k / P(s) ds` on interval `i` (starting at `a`).
+    fn within(&self, i: usize, u: f64) -> [f64; 3] {
+        let a = self.start[i];
+        let (pa, pb) = self.ends[i];
+        let r = (pb - pa) / (pa * self.len[i]);
+        let j = partial(pa, r, u);
+        [j[0], a * j[0] + j[1], a * a * j[0] + 2.0 * a * j[1] + j[2]]
+    }
+
+    /// The interval holding ξ (the outboard one at a breakpoint).
+    fn locate(&self, xi: f64) -> usize {
+        self.start
+            .partition_point(|&s| s <= xi)
+            .saturating_sub(1)
+            .min(self.start.len().saturating_sub(1))
+    }
+
+    /// `P(ξ)`.
+    pub fn value(&self, xi: f64) -> f64 {
+        let i = self.locate(xi);
+        let (pa, pb) = self.ends[i];
+        let t = ((xi - self.start[i]) / self.len[i]).clamp(0.0, 1.0);
+        pa + (pb - pa) * t
+    }
+
+    /// `dP/dξ` at ξ.
+    pub fn slope(&self, xi: f64) -> f64 {
+        let i = self.locate(xi);
+        let (pa, pb) = self.ends[i];
+        (pb - pa) / self.len[i]
+    }
+
+    /// `[F_0, F_1, F_2](ξ)` for ξ in 0..=1.
+    pub fn at(&self, xi: f64) -> [f64; 3] {
+        if self.start.is_empty() || xi <= 0.0 {
+            return [0.0; 3];
+        }
+        let i = self.locate(xi);
+        let u = (xi - self.start[i]).clamp(0.0, self.len[i]);
+        let w = self.within(i, u);
+        let c = self.cum[i];
+        [c[0] + w[0], c[1] + w[1], c[2] + w[2]]
+    }
+}
+
+/// One linear piece of a moment or torque profile: `w(ξ) = c0 + c1 ξ` on `[a, b)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    pub a: f64,
+    pub b: f64,
+    pub c0: f64,
+    pub c1: f64,
+}
+
+/// A load case of the clamped beam, as the bending moment (or torque) profile it makes:
+/// linear pieces, zero elsewhere.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    pieces: Vec<Piece>,
+}
+
+impl Profile {
+    /// A unit force at `xe`: moment `xe − ξ` inboard. The same profile, as a torque, is a unit
+    /// torque per unit span distributed uniformly inboard of `xe`.
+    pub fn force(xe: f64) -> Profile {
+        Profile {
+            pieces: vec![Piece {
+                a: 0.0,
+                b: xe,
+                c0: xe,
+                c1: -1.0,
+            }],
+        }
+    }
+
+    /// A unit moment (or torque) at `xe`: 1 inboard.
+    pub fn moment(xe: f64) -> Profile {
+        Profile::boxed(0.0, xe)
+    }
+
+    /// 1 on `[a, b)`: the difference of unit moments at `b` and at `a`.
+    pub fn boxed(a: f64, b: f64) -> Profile {
+        Profile {
+            pieces: vec![Piece {
+                a,
+                b,
+                c0: 1.0,
+                c1: 0.0,
+            }],
+        }
+    }
+
+    /// The hat with value 1 at `at`, falling linearly to 0 at `left` and `right` (with
+    /// `left = at = 0`, only the falling side): a second divided difference of unit forces at
+    /// `left`, `at`, `right`.
+    pub fn hat(left: f64, at: f64, right: f64) -> Profile {
+        let mut pieces = Vec::with_capacity(2);
+        if at > left {
+            let h = at - left;
+            pieces.push(Piece {
+                a: left,
+                b: at,
+                c0: -left / h,
+                c1: 1.0 / h,
+            });
+        }
+        let h = right - at;
+        pieces.push(Piece {
+            a: at,
+            b: right,
+            c0: right / h,
+            c1: -1.0 / h,
+        });
+        Profile { pieces }
+    }
+
+    /// `(w(ξ), w'(ξ))`.
+    fn at(&self, xi: f64) -> (f64, f64) {
+        self.pieces
+            .iter()
+            .find(|p| p.a <= xi && xi < p.b)
+            .map_or((0.0, 0.0), |p| (p.c0 + p.c1 * xi, p.c1))
+    }
+
+    /// Where the profile has kinks or jumps.
+    pub fn nodes(&self) -> impl Iterator<Item = f64> + '_ {
+        self.pieces.iter().flat_map(|p| [p.a, p.b])
+    }
+
+    /// The outboard end of the loaded span.
+    fn end(&self) -> f64 {
+        self.pieces.iter().map(|p| p.b).fold(0.0, f64::max)
+    }
+}
+
+impl InverseMoments {
+    /// `∫_lo^hi s^k / P(s) ds`, k = 0, 1, 2, summed interval by interval from local integrals
+    /// (so a short piece far from the root loses no digits to the cumulative values).
+    pub fn between(&self, lo: f64, hi: f64) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        if hi <= lo || self.start.is_empty() {
+            return out;
+        }
+        let first = self.locate(lo);
+        for i in first..self.start.len() {
+            let a = self.start[i];
+            if a >= hi {
+                break;
+            }
+            let (u0, u1) = ((lo - a).max(0.0), (hi - a).min(self.len[i]));
+            if u1 <= u0 {
+                continue;
+            }
+            let w1 = self.within(i, u1);
+            let w0 = if u0 > 0.0 {
+                self.within(i, u0)
+            } else {
+                [0.0; 3]
+            };
+            for k in 0..3 {
+                out[k] += w1[k] - w0[k];
+            }
+        }
+        out
+    }
+}
+
+/// The deflection of the clamped beam under the moment profile `w`: `g'' = w/EI`,
+/// `g(0) = g'(0) = 0`, so `g'(ξ) = ∫₀^ξ w/EI` and `g(ξ) = ∫₀^ξ (ξ − s) w(s)/EI(s) ds`, which on a
+/// piece `w = c0 + c1 s` is `ξ (c0 ΔF0 + c1 ΔF1) − (c0 ΔF1 + c1 ΔF2)`; scaled to unit tip
+/// deflection.
+#[derive(Debug, Clone)]
+pub struct StaticBending {
+    ei: InverseMoments,
+    profile: Profile,
+    scale: f64,
+    label: String,
+}
+
+impl StaticBending {
+    /// Under the profile `w` (labelled `label` in tables).
+    pub fn new(ei: InverseMoments, profile: Profile, label: String) -> StaticBending {
+        let mut f = StaticBending {
+            ei,
+            profile,
+            scale: 1.0,
+            label,
+        };
+        f.scale = 1.0 / f.unscaled(1.0).v;
+        f
+    }
+
+    /// Under a unit force at `xe` (0 < xe ≤ 1).
+    pub fn force(ei: InverseMoments, xe: f64) -> StaticBending {
+        StaticBending::new(ei, Profile::force(xe), format!("force@{}", num(xe)))
+    }
+
+    /// Under a unit moment at `xe` (0 < xe ≤ 1).
+    pub fn moment(ei: InverseMoments, xe: f64) -> StaticBending {
+        StaticBending::new(ei, Profile::moment(xe), format!("moment@{}", num(xe)))
+    }
+
+    fn unscaled(&self, xi: f64) -> Jet {
+        let (mut d1, mut mom) = (0.0, 0.0);
+        for p in &self.profile.pieces {
+            let u = xi.min(p.b);
+            if u > p.a {
+                let d = self.ei.between(p.a, u);
+                d1 += p.c0 * d[0] + p.c1 * d[1];
+                mom += p.c0 * d[1] + p.c1 * d[2];
+            }
+        }
+        let (w, _) = self.profile.at(xi);
+        Jet {
+            v: xi * d1 - mom,
+            d1,
+            d2: if w == 0.0 { 0.0 } else { w / self.ei.value(xi) },
+        }
+    }
+}
+
+impl ShapeFunction for StaticBending {
+    fn eval(&self, xi: f64) -> Jet {
+        let j = self.unscaled(xi);
+        Jet {
+            v: j.v * self.scale,
+            d1: j.d1 * self.scale,
+            d2: j.d2 * self.scale,
+        }
+    }
+
+    fn wavenumber(&self) -> f64 {
+        STATIC_WAVENUMBER
+    }
+
+    fn label(&self) -> String {
+        self.label.clone()
+    }
+}
+
+/// The twist of the clamped shaft under the torque profile `w`: `t' = w/GJ`, `t(0) = 0`, so
+/// `t(ξ) = ∫₀^ξ w/GJ`; scaled to unit tip twist.
+#[derive(Debug, Clone)]
+pub struct StaticTwist {
+    gj: InverseMoments,
+    profile: Profile,
+    scale: f64,
+    label: String,
+}
+
+impl StaticTwist {
+    /// Under the profile `w` (labelled `label` in tables).
+    pub fn new(gj: InverseMoments, profile: Profile, label: String) -> StaticTwist {
+        let mut f = StaticTwist {
+            gj,
+            profile,
+            scale: 1.0,
+            label,
+        };
+        f.scale = 1.0 / f.unscaled(f.profile.end().max(1.0)).v;
+        f
+    }
+
+    /// Under a unit torque at `xe` (0 < xe ≤ 1).
+    pub fn torque(gj: InverseMoments, xe: f64) -> StaticTwist {
+        StaticTwist::new(gj, Profile::moment(xe), format!("torque@{}", num(xe)))
+    }
+
+    /// Under a unit torque per unit span distributed uniformly inboard of `xe`.
+    pub fn distributed(gj: InverseMoments, xe: f64) -> StaticTwist {
+        StaticTwist::new(gj, Profile::force(xe), format!("distributed@{}", num(xe)))
+    }
+
+    fn unscaled(&self, xi: f64) -> Jet {
+        let mut v = 0.0;
+        for p in &self.profile.pieces {
+            let u = xi.min(p.b);
+            if u > p.a {
+                let d = self.gj.between(p.a, u);
+                v += p.c0 * d[0] + p.c1 * d[1];
+            }
+        }
+        let (w, dw) = self.profile.at(xi);
+        if w == 0.0 && dw == 0.0 {
+            return Jet {
+                v,
+                d1: 0.0,
+                d2: 0.0,
+            };
+        }
+        let g = self.gj.value(xi);
+        Jet {
+            v,
+            d1: w / g,
+            d2: (dw * g - w * self.gj.slope(xi)) / (g * g),
+        }
+    }
+}
+
+impl ShapeFunction for StaticTwist {
+    fn eval(&self, xi: f64) -> Jet {
+        let j = self.unscaled(xi);
+        Jet {
+            v: j.v * self.scale,
+            d1: j.d1 * self.scale,
+            d2: j.d2 * self.scale,
+        }
+    }
+
+    fn wavenumber(&self) -> f64 {
+        STATIC_WAVENUMBER
+    }
+
+    fn label(&self) -> String {
+        self.label.clone()
+    }
+}
+
+/// Hats on the nodes `0 < t_1 < … < t_K` (and 0): `H_0, …, H_{K−1}`, spanning exactly the
+/// truncated powers `(t_i − ξ)₊`, i = 1..K, as profiles.
+fn hats(nodes: &[f64]) -> Vec<Profile> {
+    let mut t = vec![0.0];
+    t.extend(nodes.iter().copied().filter(|&x| x > 0.0));
+    (0..t.len().saturating_sub(1))
+        .map(|j| {
+            let left = if j == 0 { 0.0 } else { t[j - 1] };
+            Profile::hat(left, t[j], t[j + 1])
+        })
+        .collect()
+}
+
+/// Boxes between consecutive nodes `0 < t_1 < … < t_K` (and 0), spanning exactly the steps
+/// `[ξ < t_i]`, i = 1..K.
+fn boxes(nodes: &[f64]) -> Vec<Profile> {
+    let mut t = vec![0.0];
+    t.extend(nodes.iter().copied().filter(|&x| x > 0.0));
+    t.windows(2).map(|w| Profile::boxed(w[0], w[1])).collect()
+}
+
+/// A list of shape functions.
+pub type Functions = Vec<Box<dyn ShapeFunction>>;
+
+/// Slopes of a property on either side of a station that differ by less than this (relative)
+/// are equal: rounding in the difference quotients, not a kink.
+const KINK_TOLERANCE: f64 = 1e-9;
+
+/// Where a model's enrichment functions sit, and what they are computed from: everything the
+/// functions depend on, so that two equal values give the same functions (the solver's cache
+/// compares them).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Enrichment {
+    /// Unit forces: at every point mass with mass > 0 and 0 < ξ ≤ 1, and at every interior
+    /// station where the slope of EI changes (distinct positions).
+    pub force: Vec<f64>,
+    /// Unit moments: at every step of EI inside the span (0 < ξ < 1).
+    pub moment: Vec<f64>,
+    /// Unit torques: at the point masses and at every step of GJ inside the span.
+    pub torque: Vec<f64>,
+    /// Uniform unit torques inboard of every interior station where the slope of GJ changes.
+    pub distributed: Vec<f64>,
+    /// Station `x`, `EI`, `GJ`, the functions' stiffnesses.
+    stations: Vec<[f64; 3]>,
+}
+
+/// Sorted, without repeats.
+fn distinct(mut v: Vec<f64>) -> Vec<f64> {
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
+}
+
+impl Enrichment {
+    /// The enrichment of a (validated) model.
+    pub fn of(model: &Model) -> Enrichment {
+        let masses: Vec<f64> = model
+            .point_masses
+            .iter()
+            .filter(|p| p.mass > 0.0 && p.x > 0.0 && p.x <= 1.0)
+            .map(|p| p.x)
+            .collect();
+        let st = &model.stations;
+        let steps = |f: fn(&crate::model::Station) -> f64| -> Vec<f64> {
+            st.windows(2)
+                .filter(|w| {
+                    w[0].x == w[1].x && w[0].x > 0.0 && w[0].x < 1.0 && f(&w[0]) != f(&w[1])
+                })
+                .map(|w| w[0].x)
+                .collect()
+        };
+        // A kink: an interior station between two intervals of positive length on which the
+        // property's slopes differ.
+        let kinks = |f: fn(&crate::model::Station) -> f64| -> Vec<f64> {
+            st.windows(3)
+                .filter(|w| w[0].x < w[1].x && w[1].x < w[2].x)
+                .filter(|w| {
+                    let a = (f(&w[1]) - f(&w[0])) / (w[1].x - w[0].x);
+                    let b = (f(&w[2]) - f(&w[1])) / (w[2].x - w[1].x);
+                    (a - b).abs() > KINK_TOLERANCE * a.abs().max(b.abs())
+                })
+                .map(|w| w[1].x)
+                .collect()
+        };
+        let force = distinct(masses.iter().copied().chain(kinks(|s| s.ei)).collect());
+        let moment = distinct(steps(|s| s.ei));
+        let torque = distinct(masses.into_iter().chain(steps(|s| s.gj)).collect());
+        let distributed = distinct(kinks(|s| s.gj));
+        let mut e = Enrichment {
+            force,
+            moment,
+            torque,
+            distributed,
+            stations: Vec::new(),
+        };
+        if !e.is_empty() {
+            e.stations = st.iter().map(|s| [s.x, s.ei, s.gj]).collect();
+        }
+        e
+    }
+
+    /// No function to add (no point mass inside the span, no step, no kink).
+    pub fn is_empty(&self) -> bool {
+        self.force.is_empty()
+            && self.moment.is_empty()
+            && self.torque.is_empty()
+            && self.distributed.is_empty()
+    }
+
+    /// Point masses inside the span or steps of EI or GJ: what makes the enriched basis the
+    /// default (kinks alone do not, so that a smooth table keeps the paper's functions).
+    pub fn has_masses_or_steps(model: &Model) -> bool {
+        model
+            .point_masses
+            .iter()
+            .any(|p| p.mass > 0.0 && p.x > 0.0 && p.x <= 1.0)
+            || model.stations.windows(2).any(|w| {
+                w[0].x == w[1].x
+                    && w[0].x > 0.0
+                    && w[0].x < 1.0
+                    && (w[0].ei != w[1].ei || w[0].gj != w[1].gj)
+            })
+    }
+
+    /// Every position where a function has a kink, sorted and distinct: the quadrature needs a
+    /// break at each.
+    pub fn breakpoints(&self) -> Vec<f64> {
+        distinct(
+            self.force
+                .iter()
+                .chain(&self.moment)
+                .chain(&self.torque)
+                .chain(&self.distributed)
+                .copied()
+                .filter(|&x| x < 1.0)
+                .collect(),
+        )
+    }
+
+    /// The bending functions (forces, then moments) and the twist functions (torques, then
+    /// distributed torques), in a well-conditioned form of their span: the unit forces at
+    /// `t_1 < … < t_K` (moment profiles `(t_i − ξ)₊`) as the deflections under hat-shaped moment
+    /// profiles on the same nodes, and the unit moments (profiles `[ξ < t_i]`) as those under
+    /// boxes between consecutive nodes; likewise for the twist. Each truncated power is a sum of
+    /// the hats and each step a sum of the boxes, so the span is the same, while the Gram
+    /// matrices stay near diagonal instead of degrading like a power of the node spacing.
+    pub fn functions(&self) -> (Functions, Functions) {
+        if self.is_empty() {
+            return (Vec::new(), Vec::new());
+        }
+        let x: Vec<f64> = self.stations.iter().map(|s| s[0]).collect();
+        let ei: Vec<f64> = self.stations.iter().map(|s| s[1]).collect();
+        let gj: Vec<f64> = self.stations.iter().map(|s| s[2]).collect();
+        let ei = InverseMoments::new(&x, &ei);
+        let gj = InverseMoments::new(&x, &gj);
+        let label = |kind: &str, p: &Profile| {
+            let n: Vec<f64> = p.nodes().collect();
+            let (lo, hi) = (
+                n.iter().cloned().fold(1.0, f64::min),
+                n.iter().cloned().fold(0.0, f64::max),
+            );
+            format!("{kind}[{}..{}]", num(lo), num(hi))
+        };
+        let mut bending: Vec<Box<dyn ShapeFunction>> = Vec::new();
+        for p in hats(&self.force) {
+            let l = label("force", &p);
+            bending.push(Box::new(StaticBending::new(ei.clone(), p, l)));
+        }
+        for p in boxes(&self.moment) {
+            let l = label("moment", &p);
+            bending.push(Box::new(StaticBending::new(ei.clone(), p, l)));
+        }
+        let mut torsion: Vec<Box<dyn ShapeFunction>> = Vec::new();
+        for p in boxes(&self.torque) {
+            let l = label("torque", &p);
+            torsion.push(Box::new(StaticTwist::new(gj.clone(), p, l)));
+        }
+        for p in hats(&self.distributed) {
+            let l = label("distributed", &p);
+            torsion.push(Box::new(StaticTwist::new(gj.clone(), p, l)));
+        }
+        (bending, torsion)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Adaptive Simpson (a reference for the closed forms only).
+    fn adaptive(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
+        let simpson = |a: f64, b: f64| (b - a) / 6.0 * (f(a) + 4.0 * f(0.5 * (a + b)) + f(b));
+        let m = 0.5 * (a + b);
+        let (whole, l, r) = (simpson(a, b), simpson(a, m), simpson(m, b));
+        if depth == 0 || (l + r - whole).abs() <= 15.0 * tol {
+            return l + r + (l + r - whole) / 15.0;
+        }
+        adaptive(f, a, m, tol / 2.0, depth - 1) + adaptive(f, m, b, tol / 2.0, depth - 1)
+    }
+
+    fn brute(x: &[f64], p: &[f64], xi: f64, k: i32) -> f64 {
+        let mut s = 0.0;
+        for i in 0..x.len() - 1 {
+            let (a, b) = (x[i], x[i + 1].min(xi));
+            if b <= a {
+                continue;
+            }
+            let pv = |t: f64| p[i] + (p[i + 1] - p[i]) * (t - x[i]) / (x[i + 1] - x[i]);
+            let f = |t: f64| t.powi(k) / pv(t);
+            s += adaptive(&f, a, b, 1e-13, 24);
+        }
+        s
+    }
+
+    #[test]
+    fn moments_match_adaptive_quadrature() {
+        // A step at 0.2, a steep fall to 0.01 at the tip (the log branch), gentle elsewhere.
+        let x = [0.0, 0.2, 0.2, 0.55, 1.0];
+        let p = [3.0, 1.0, 40.0, 38.0, 0.01];
+        let m = InverseMoments::new(&x, &p);
+        for &xi in &[0.05, 0.2, 0.3, 0.55, 0.7, 0.99, 1.0] {
+            let f = m.at(xi);
+            for (k, fk) in f.iter().enumerate() {
+                let want = brute(&x, &p, xi, k as i32);
+                assert!(
+                    (fk - want).abs() <= 1e-9 * want.abs(),
+                    "xi {xi} k {k}: {fk} vs {want}"
+                );
+            }
+        }
+        assert_eq!(m.at(0.0), [0.0; 3]);
+    }
+
+    #[test]
+    fn uniform_cantilever_under_a_tip_force_is_the_cubic() {
+        // EI = 2: g(ξ) ∝ ξ²/2 − ξ³/6, unit tip value.
+        let m = InverseMoments::new(&[0.0, 1.0], &[2.0, 2.0]);
+        let g = StaticBending::force(m, 1.0);
+        for &xi in &[0.1f64, 0.5, 0.9] {
+            let want = (xi * xi / 2.0 - xi.powi(3) / 6.0) / (1.0 / 2.0 - 1.0 / 6.0);
+            assert!((g.eval(xi).v - want).abs() < 1e-14);
+        }
+        assert!((g.eval(1.0).v - 1.0).abs() < 1e-15);
+        let j0 = g.eval(0.0);
+        assert!(j0.v == 0.0 && j0.d1 == 0.0, "clamped root");
+    }
+
+    #[test]
+    fn derivatives_agree_with_differences() {
+        let x = [0.0, 0.3, 0.3, 1.0];
+        let p = [5.0, 2.0, 9.0, 1.0];
+        let ei = InverseMoments::new(&x, &p);
+        let g = StaticBending::force(ei.clone(), 0.7);
+        let mo = StaticBending::moment(ei.clone(), 0.3);
+        let hat = StaticBending::new(ei.clone(), Profile::hat(0.3, 0.5, 0.8), "hat".into());
+        let t = StaticTwist::torque(ei.clone(), 0.7);
+        let dt = StaticTwist::distributed(ei.clone(), 0.7);
+        let th = StaticTwist::new(ei, Profile::hat(0.0, 0.0, 0.45), "hat".into());
+        let h = 1e-6;
+        for &xi in &[0.1, 0.4, 0.55, 0.65, 0.85] {
+            for f in [&g as &dyn ShapeFunction, &mo, &hat, &t, &dt, &th] {
+                let d1 = (f.eval(xi + h).v - f.eval(xi - h).v) / (2.0 * h);
+                let d2 = (f.eval(xi + h).d1 - f.eval(xi - h).d1) / (2.0 * h);
+                if [0.3f64, 0.45, 0.5, 0.8]
+                    .iter()
+                    .all(|k| (xi - k).abs() > 2.0 * h)
+                {
+                    assert!((d1 - f.eval(xi).d1).abs() < 1e-7, "{} at {xi}", f.label());
+                    assert!((d2 - f.eval(xi).d2).abs() < 1e-5, "{} at {xi}", f.label());
+                }
+            }
+        }
+        // The moment's curvature is 1/EI inboard of its step and zero outboard.
+        assert!((mo.eval(0.1).d2 * mo.scale.recip() - 1.0 / (5.0 - 3.0 * 0.1 / 0.3)).abs() < 1e-12);
+        assert_eq!(mo.eval(0.5).d2, 0.0);
+    }
+
+    #[test]
+    fn hats_and_boxes_span_the_forces_and_the_moments() {
+        // (t_i − ξ)₊ = Σ_{j<i} (t_i − t_j) H_j and [ξ < t_i] = Σ_{j ≤ i} B_j, at any ξ.
+        let nodes = [0.2, 0.35, 0.7, 1.0];
+        let (h, b) = (hats(&nodes), boxes(&nodes));
+        assert_eq!((h.len(), b.len()), (4, 4));
+        let mut t = vec![0.0];
+        t.extend(nodes);
+        for &xi in &[0.0, 0.1, 0.2, 0.3, 0.5, 0.69, 0.71, 0.99] {
+            for i in 1..t.len() {
+                let sum_h: f64 = (0..i).map(|j| (t[i] - t[j]) * h[j].at(xi).0).sum();
+                assert!(
+                    (sum_h - (t[i] - xi).max(0.0)).abs() < 1e-14,
+                    "hat sum at {xi}"
+                );
+                let sum_b: f64 = (0..i).map(|j| b[j].at(xi).0).sum();
+                assert_eq!(sum_b, if xi < t[i] { 1.0 } else { 0.0 }, "box sum at {xi}");
+            }
+        }
+    }
+}
