@@ -34,6 +34,7 @@ pub mod error;
 pub mod exact;
 pub mod model;
 pub mod quadrature;
+pub mod reference;
 pub mod shapes;
 pub mod solver;
 #[cfg(feature = "tui")]

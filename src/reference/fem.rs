@@ -1,0 +1,425 @@
+//! The finite-element reference: one beam, meshed ever finer, extrapolated.
+//!
+//! # The model
+//!
+//! The same beam as the Ritz solver (one semispan on a straight elastic axis at sweep Λ,
+//! Euler–Bernoulli bending, St-Venant torsion, properties linear between stations, point
+//! masses, a rigid half fuselage, an optional suspension spring in the symmetric case), with
+//! the same energies, discretized by elements instead of global functions:
+//!
+//! * the mesh has a node at every station and every point mass (coincident ones merged), and
+//!   each interval between them is split into equal elements;
+//! * bending: cubic Hermite elements (deflection and slope at the nodes, so the slope is
+//!   continuous and the shear may jump at a node); twist: quadratic Lagrange elements (twist
+//!   at the nodes and midpoints, continuous but free to kink at a point mass's node, where
+//!   its inertia torque makes the torque jump);
+//! * consistent mass and stiffness with the `me` coupling, integrated exactly for properties
+//!   that vary linearly along an element (a four-point Gauss rule);
+//! * point masses at their nodes, the fuselage on the root motion;
+//! * the root conditions as a change of variables on the root only: the root moves by the
+//!   free combinations of heave `y(0)`, slope `y'(0)` and twist `φ(0)` the case allows
+//!   (symmetric: fuselage roll `Φ = y'(0) cosΛ + φ(0) sinΛ = 0`; antisymmetric: `y(0) = 0`
+//!   and pitch `θ = φ(0) cosΛ − y'(0) sinΛ = 0`; cantilever: clamped), and the rest of the
+//!   wing is measured from the rigid motion they define. Bending only sets `φ ≡ 0` before the
+//!   conditions apply, torsion only `y ≡ 0` (inconsistent for a swept wing in the symmetric
+//!   case, which is refused).
+//!
+//! # Rigid-body modes
+//!
+//! The free root motions that the spring does not hold are exactly the rigid-body modes (they
+//! strain nothing), so their number comes from the case, coupling, sweep and spring, never
+//! from an eigenvalue: coupled symmetric 2 (heave, pitch), antisymmetric 1 (roll),
+//! cantilever 0; bending only: symmetric 1, antisymmetric 1 unswept and 0 swept; torsion
+//! only: symmetric 1 (unswept), otherwise 0; a spring that acts holds one. Each must carry
+//! mass, or the model is refused.
+//!
+//! # Convergence
+//!
+//! Both element types converge at the same rate: eigenvalue errors of order h⁴ (cubic
+//! Hermite in bending, quadratic Lagrange in torsion). The reference solves three or more
+//! nested meshes (each interval's element count doubled from one to the next), extrapolates
+//! each eigenvalue with Richardson's rule for h⁴ from every pair of successive meshes, and
+//! reports the finest extrapolation. Its uncertainty is the change between the last two
+//! extrapolations (which would be the error of the coarser one if the next term of the error
+//! were negligible; the reported finer one is better by about 2⁶ when that term goes as h⁶),
+//! plus a floor for rounding. Meshes are added until the uncertainty is below the target or
+//! the mesh limit is reached.
+
+use std::f64::consts::PI;
+
+use super::FemError;
+use super::eigen::Sturm;
+pub use super::mesh::Order;
+use super::mesh::{Plan, Scaled, System};
+use crate::model::{Case, Coupling, Model};
+
+/// Rounding floor of a relative frequency uncertainty.
+const ROUNDING: f64 = 1e-12;
+
+/// Refinement settings of [`solve_with`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Target number of elements over the span on the coarsest mesh; `None` chooses it from
+    /// the number of modes.
+    pub elements: Option<usize>,
+    /// Nested meshes solved at least (3 or more: Richardson needs two extrapolations).
+    pub min_levels: u32,
+    /// Most nested meshes solved.
+    pub max_levels: u32,
+    /// Stop refining once every relative frequency uncertainty is below this.
+    pub tolerance: f64,
+    /// Element degrees.
+    pub order: Order,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            elements: None,
+            min_levels: 3,
+            max_levels: 5,
+            tolerance: 1e-11,
+            order: Order::default(),
+        }
+    }
+}
+
+/// One mesh of a refinement: `elements` over the span at level 0, each interval's count
+/// doubled `level` times (short intervals excepted).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MeshSpec {
+    pub elements: usize,
+    pub level: u32,
+    pub order: Order,
+}
+
+/// The elements on the coarsest mesh for `modes` elastic modes: a few per half-wave of the
+/// highest one (about `modes/2 + 1` half-waves in each of bending and twist).
+fn default_elements(modes: usize) -> usize {
+    (4 * (modes / 2 + 2)).max(8)
+}
+
+/// One mesh's solution.
+#[derive(Debug, Clone)]
+pub struct MeshSolution {
+    /// Rigid-body modes (ω = 0), from the structure of the root conditions.
+    pub rigid: usize,
+    /// Elastic circular frequencies, rad/s, ascending. Fewer than asked when the model has
+    /// no more finite modes (all its mass in a few points).
+    pub omega: Vec<f64>,
+    pub elements: usize,
+    /// Unknowns of the discrete problem (nodal plus free root coordinates).
+    pub unknowns: usize,
+    /// Whether the suspension spring acts (symmetric case only).
+    pub spring_used: bool,
+    /// Sturm counts (LDLᵀ factorizations) spent on the eigenvalues.
+    pub factorizations: usize,
+    /// Eigenvalues whose polish failed its check (their value is the Sturm bracket's
+    /// midpoint, good to the rounding of the count).
+    pub unpolished: usize,
+    lambda: Vec<f64>,
+    /// Rounding allowance of each eigenvalue, relative.
+    rounding: Vec<f64>,
+    vectors: Vec<Vec<f64>>,
+    system: System,
+    scaled: Scaled,
+}
+
+/// A mode shape on a grid of stations: deflection `y` (the model's length unit) and twist `φ`
+/// (radians), normalized to unit generalized mass (`∫(m y² + 2 me y φ + Im φ²) dx` plus the
+/// fuselage and point masses = 1), with the sign that makes the largest of `|y|/L` and `|φ|`
+/// over the grid positive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModeShape {
+    pub omega: f64,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub phi: Vec<f64>,
+}
+
+/// The converged finite-element reference.
+#[derive(Debug, Clone)]
+pub struct Reference {
+    /// Rigid-body modes (ω = 0), from the structure of the root conditions.
+    pub rigid: usize,
+    /// Elastic circular frequencies, rad/s, ascending (the extrapolated values).
+    pub omega: Vec<f64>,
+    /// Relative uncertainty of each frequency (a bound on |ω − ω_exact|/ω, conservative).
+    pub uncertainty: Vec<f64>,
+    /// Whether the suspension spring acts (symmetric case only).
+    pub spring_used: bool,
+    /// The frequencies of every mesh, coarsest first.
+    pub levels: Vec<LevelSummary>,
+    finest: MeshSolution,
+}
+
+/// One mesh of a refinement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LevelSummary {
+    pub elements: usize,
+    pub unknowns: usize,
+    pub omega: Vec<f64>,
+}
+
+impl Reference {
+    /// Frequencies in Hz.
+    pub fn hz(&self) -> Vec<f64> {
+        self.omega.iter().map(|w| w / (2.0 * PI)).collect()
+    }
+
+    /// The mesh whose vectors give the mode shapes (the finest).
+    pub fn finest(&self) -> &MeshSolution {
+        &self.finest
+    }
+
+    /// Elastic mode `index` (0-based) sampled at the stations `grid` (ξ in 0..=1), from the
+    /// finest mesh.
+    pub fn shape(&self, index: usize, grid: &[f64]) -> Result<ModeShape, FemError> {
+        let mut s = self.finest.shape(index, grid)?;
+        if let Some(&w) = self.omega.get(index) {
+            s.omega = w;
+        }
+        Ok(s)
+    }
+}
+
+impl MeshSolution {
+    /// Elastic mode `index` (0-based) sampled at the stations `grid` (ξ in 0..=1).
+    pub fn shape(&self, index: usize, grid: &[f64]) -> Result<ModeShape, FemError> {
+        let Some(x) = self.vectors.get(index) else {
+            return Err(FemError::NoSuchMode {
+                index,
+                available: self.vectors.len(),
+            });
+        };
+        if let Some(&bad) = grid
+            .iter()
+            .find(|v| !(v.is_finite() && (0.0..=1.0).contains(*v)))
+        {
+            return Err(FemError::BadGrid { value: bad });
+        }
+        let field = self.system.nodal(x);
+        let l = self.scaled.semispan;
+        let norm = 1.0 / self.scaled.mass_unit.sqrt();
+        let mut y = Vec::with_capacity(grid.len());
+        let mut phi = Vec::with_capacity(grid.len());
+        let mut big = (0.0f64, 1.0f64);
+        for &xi in grid {
+            let (yh, p) = field.at(xi);
+            for v in [yh, p] {
+                if v.abs() > big.0 {
+                    big = (v.abs(), v.signum());
+                }
+            }
+            y.push(yh * l * norm);
+            phi.push(p * norm);
+        }
+        let sign = big.1;
+        y.iter_mut().for_each(|v| *v *= sign);
+        phi.iter_mut().for_each(|v| *v *= sign);
+        if y.iter().chain(phi.iter()).any(|v| !v.is_finite()) {
+            return Err(FemError::OutOfRange {
+                what: "a mass-normalized mode shape",
+            });
+        }
+        Ok(ModeShape {
+            omega: self.omega[index],
+            x: grid.to_vec(),
+            y,
+            phi,
+        })
+    }
+}
+
+fn mesh_solve(
+    scaled: &Scaled,
+    plan: &Plan,
+    level: u32,
+    order: Order,
+    modes: usize,
+    seeds: &[f64],
+) -> Result<MeshSolution, FemError> {
+    let system = System::new(scaled, plan, level, order)?;
+    let mut st = Sturm::new(&system);
+    let brackets = st.lowest(modes, seeds)?;
+    let polished = st.polish(&brackets)?;
+    let factorizations = st.evaluations;
+    let lambda = polished.values;
+    let rounding = brackets
+        .iter()
+        .zip(&polished.fallback)
+        .map(|(b, &f)| if f { (b.1 - b.0) / b.1 + 1e-9 } else { 0.0 })
+        .collect();
+    let unpolished = polished.fallback.iter().filter(|&&f| f).count();
+    let omega = lambda
+        .iter()
+        .map(|&l| {
+            let w = l.sqrt() * scaled.omega_factor;
+            if w.is_finite() && w > 0.0 {
+                Ok(w)
+            } else {
+                Err(FemError::OutOfRange {
+                    what: "a natural frequency",
+                })
+            }
+        })
+        .collect::<Result<Vec<f64>, FemError>>()?;
+    Ok(MeshSolution {
+        rigid: system.rigid,
+        omega,
+        elements: system.elems.len(),
+        unknowns: system.k.order(),
+        spring_used: scaled.root.spring_used,
+        factorizations,
+        unpolished,
+        lambda,
+        rounding,
+        vectors: polished.vectors,
+        system,
+        scaled: scaled.clone(),
+    })
+}
+
+/// One mesh, for studies of the discretization itself (such as its order of convergence).
+pub fn solve_mesh(
+    model: &Model,
+    case: Case,
+    coupling: Coupling,
+    modes: usize,
+    mesh: MeshSpec,
+) -> Result<MeshSolution, FemError> {
+    let scaled = Scaled::new(model, case, coupling)?;
+    let plan = Plan::new(&scaled, mesh.elements);
+    mesh_solve(&scaled, &plan, mesh.level.min(20), mesh.order, modes, &[])
+}
+
+/// The converged reference for the first `modes` elastic modes, with default refinement.
+pub fn solve(
+    model: &Model,
+    case: Case,
+    coupling: Coupling,
+    modes: usize,
+) -> Result<Reference, FemError> {
+    solve_with(model, case, coupling, modes, &Options::default())
+}
+
+/// [`solve`] with explicit refinement settings.
+pub fn solve_with(
+    model: &Model,
+    case: Case,
+    coupling: Coupling,
+    modes: usize,
+    options: &Options,
+) -> Result<Reference, FemError> {
+    let scaled = Scaled::new(model, case, coupling)?;
+    let elements = options
+        .elements
+        .unwrap_or_else(|| default_elements(modes))
+        .max(1);
+    let plan = Plan::new(&scaled, elements);
+    let min_levels = options.min_levels.max(3);
+    let max_levels = options.max_levels.clamp(min_levels, 12);
+    let mut meshes: Vec<MeshSolution> = Vec::new();
+    let mut result: Option<(Vec<f64>, Vec<f64>)> = None;
+    for level in 0..max_levels {
+        // The previous mesh's eigenvalues bound these from above (nested spaces), and the
+        // change from the one before predicts how far below they lie.
+        let seeds = seeds(&meshes);
+        let want = meshes.last().map_or(modes, |m| m.lambda.len());
+        let sol = mesh_solve(&scaled, &plan, level, options.order, want, &seeds)?;
+        meshes.push(sol);
+        if meshes.len() >= 3 {
+            let r = extrapolate(&meshes, options.order.exponent());
+            let done = r.1.iter().all(|&u| u <= options.tolerance);
+            result = Some(r);
+            if meshes.len() as u32 >= min_levels && done {
+                break;
+            }
+        }
+    }
+    let (lambda, rel) = result.ok_or(FemError::Numerical {
+        what: "fewer than three meshes were solved",
+    })?;
+    let omega = lambda
+        .iter()
+        .map(|&l| {
+            let w = l.max(0.0).sqrt() * scaled.omega_factor;
+            if w.is_finite() && w > 0.0 {
+                Ok(w)
+            } else {
+                Err(FemError::OutOfRange {
+                    what: "a natural frequency",
+                })
+            }
+        })
+        .collect::<Result<Vec<f64>, FemError>>()?;
+    let levels = meshes
+        .iter()
+        .map(|m| LevelSummary {
+            elements: m.elements,
+            unknowns: m.unknowns,
+            omega: m.omega.clone(),
+        })
+        .collect();
+    let finest = meshes.pop().ok_or(FemError::Numerical {
+        what: "no mesh was solved",
+    })?;
+    Ok(Reference {
+        rigid: finest.rigid,
+        omega,
+        uncertainty: rel,
+        spring_used: finest.spring_used,
+        levels,
+        finest,
+    })
+}
+
+/// Trial shifts for the next mesh: just above each eigenvalue of the last one (an upper
+/// bound), and below it by a few times the last change.
+fn seeds(meshes: &[MeshSolution]) -> Vec<f64> {
+    let Some(last) = meshes.last() else {
+        return Vec::new();
+    };
+    let prev = meshes.len().checked_sub(2).map(|i| &meshes[i]);
+    let mut out = Vec::new();
+    for (i, &l) in last.lambda.iter().enumerate() {
+        out.push(l * (1.0 + 1e-12));
+        let change = prev
+            .and_then(|p| p.lambda.get(i))
+            .map_or(0.05, |&p| ((p - l) / l).abs());
+        let below = (0.5 * change).clamp(1e-13, 0.2);
+        out.push(l * (1.0 - below));
+    }
+    out
+}
+
+/// Richardson extrapolation (error ∝ h⁴) of every eigenvalue over the last three meshes:
+/// the extrapolated eigenvalue and the relative uncertainty of its frequency.
+fn extrapolate(meshes: &[MeshSolution], exponent: i32) -> (Vec<f64>, Vec<f64>) {
+    let gain = 2f64.powi(exponent);
+    let n = meshes.len();
+    let (a, b, c) = (&meshes[n - 3], &meshes[n - 2], &meshes[n - 1]);
+    let count = a.lambda.len().min(b.lambda.len()).min(c.lambda.len());
+    let mut lam = Vec::with_capacity(count);
+    let mut unc = Vec::with_capacity(count);
+    for i in 0..count {
+        let (la, lb, lc) = (a.lambda[i], b.lambda[i], c.lambda[i]);
+        let r1 = lb + (lb - la) / (gain - 1.0);
+        let r2 = lc + (lc - lb) / (gain - 1.0);
+        // The difference of the two extrapolations, and never less than the last correction
+        // would be if the meshes were not yet in the h⁴ regime (ratio of changes far from 16).
+        let d1 = la - lb;
+        let d2 = lb - lc;
+        let mut e = (r2 - r1).abs();
+        let ratio = d1 / d2;
+        let asymptotic = d2.abs() <= 1e-13 * lc || (0.5 * gain..=2.0 * gain).contains(&ratio);
+        if !asymptotic {
+            e = e.max((lc - r2).abs());
+        }
+        lam.push(r2);
+        // Relative in ω = √λ: half the relative change in λ.
+        let round = a.rounding[i].max(b.rounding[i]).max(c.rounding[i]);
+        unc.push(0.5 * (e / r2.abs() + round) + ROUNDING);
+    }
+    (lam, unc)
+}

@@ -1,0 +1,600 @@
+//! The finite-element reference against closed forms, published values and the exact
+//! boundary determinant; its rigid-body counts, scaling laws and order of convergence; and the
+//! Ritz solver against it on the transport wing.
+
+mod common;
+use std::f64::consts::PI;
+
+use common::*;
+use nalgebra::{Cholesky, DMatrix, SymmetricEigen};
+use wingmodes::exact::UniformWing;
+use wingmodes::model::{PointMass, Station, Suspension};
+use wingmodes::reference::fem::Order;
+use wingmodes::reference::{self, FemError, MeshSpec, Options, Reference};
+use wingmodes::{Case, Coupling, Model};
+
+fn fe(m: &Model, case: Case, coupling: Coupling, modes: usize) -> Reference {
+    reference::solve(m, case, coupling, modes).unwrap_or_else(|e| panic!("{case} {coupling}: {e}"))
+}
+
+/// Every frequency within `tol` of `want`, and within its own uncertainty of it.
+#[track_caller]
+fn assert_fe(r: &Reference, want: &[f64], tol: f64, what: &str) {
+    assert!(
+        r.omega.len() >= want.len(),
+        "{what}: {} modes",
+        r.omega.len()
+    );
+    assert_eq!(
+        r.finest().unpolished,
+        0,
+        "{what}: a Rayleigh quotient failed its check"
+    );
+    for (i, w) in want.iter().enumerate() {
+        let err = ((r.omega[i] - w) / w).abs();
+        assert!(
+            err <= tol,
+            "{what}, mode {}: {} vs {w} (relative error {err:.2e} > {tol:.0e})",
+            i + 1,
+            r.omega[i]
+        );
+        assert!(
+            err <= r.uncertainty[i] + 1e-14,
+            "{what}, mode {}: error {err:.2e} beyond the stated uncertainty {:.2e}",
+            i + 1,
+            r.uncertainty[i]
+        );
+    }
+}
+
+/// A root of `f` near `x` by Newton's method with a numerical derivative.
+fn newton(f: impl Fn(f64) -> f64, mut x: f64) -> f64 {
+    for _ in 0..100 {
+        let h = 1e-7 * x.abs().max(1.0);
+        let step = f(x) * 2.0 * h / (f(x + h) - f(x - h));
+        x -= step;
+        if step.abs() < 1e-15 * x.abs() {
+            break;
+        }
+    }
+    x
+}
+
+/// β_n of a cantilever: cos β cosh β = −1.
+fn cantilever_beta(n: usize) -> f64 {
+    newton(|b| b.cos() + 1.0 / b.cosh(), (2 * n - 1) as f64 * PI / 2.0)
+}
+
+/// λ_k of a free-free beam: cos λ cosh λ = 1.
+fn free_free_lambda(k: usize) -> f64 {
+    newton(|b| b.cos() - 1.0 / b.cosh(), (2 * k + 1) as f64 * PI / 2.0)
+}
+
+fn uniform(l: f64, m: f64, me: f64, im: f64, ei: f64, gj: f64) -> Model {
+    let st = |x| Station {
+        x,
+        m,
+        me,
+        im,
+        ei,
+        gj,
+    };
+    let model = Model {
+        name: "uniform".into(),
+        units: String::new(),
+        semispan: l,
+        sweep_deg: 0.0,
+        stations: vec![st(0.0), st(1.0)],
+        fuselage: Default::default(),
+        point_masses: Vec::new(),
+        suspension: Default::default(),
+        analysis: Default::default(),
+    };
+    if m > 0.0 {
+        model.validate().unwrap();
+    }
+    model
+}
+
+#[test]
+fn closed_form_roots_are_the_published_ones() {
+    for (n, b) in [1.875104, 4.694091, 7.854757, 10.995541].iter().enumerate() {
+        assert_rel(cantilever_beta(n + 1), *b, 1e-6, "cantilever β");
+    }
+    for (k, l) in [4.730041, 7.853205, 10.995608, 14.137165, 17.278760]
+        .iter()
+        .enumerate()
+    {
+        assert_rel(free_free_lambda(k + 1), *l, 1e-6, "free-free λ");
+    }
+}
+
+#[test]
+fn uniform_cantilever_bending_and_torsion() {
+    let (l, m, im, ei, gj) = (2.5, 3.0, 0.7, 40.0, 9.0);
+    let w = uniform(l, m, 0.0, im, ei, gj);
+    let r = fe(&w, Case::Cantilever, Coupling::Bending, 5);
+    assert_eq!(r.rigid, 0);
+    let want: Vec<f64> = (1..=4)
+        .map(|n| cantilever_beta(n).powi(2) * (ei / (m * l.powi(4))).sqrt())
+        .collect();
+    assert_fe(&r, &want, 1e-10, "cantilever bending");
+    let r = fe(&w, Case::Cantilever, Coupling::Torsion, 5);
+    assert_eq!(r.rigid, 0);
+    let want: Vec<f64> = (1..=5)
+        .map(|n| (2 * n - 1) as f64 * PI / 2.0 * (gj / (im * l * l)).sqrt())
+        .collect();
+    assert_fe(&r, &want, 1e-10, "cantilever torsion");
+}
+
+#[test]
+fn free_free_beam_of_length_2l() {
+    let beam = model("free_free_beam.yaml");
+    let w = |k: usize| (free_free_lambda(k) / 2.0).powi(2);
+    let sym = fe(&beam, Case::Symmetric, Coupling::Bending, 3);
+    assert_eq!(sym.rigid, 1, "heave");
+    assert_fe(&sym, &[w(1), w(3), w(5)], 1e-10, "free-free symmetric");
+    let anti = fe(&beam, Case::Antisymmetric, Coupling::Bending, 2);
+    assert_eq!(anti.rigid, 1, "roll");
+    assert_fe(&anti, &[w(2), w(4)], 1e-10, "free-free antisymmetric");
+}
+
+#[test]
+fn paper_airplane_published_frequencies() {
+    let hz = |r: &Reference| r.hz();
+    let table = [
+        (
+            45.0,
+            Case::Symmetric,
+            vec![8.64871, 25.0489, 51.1264, 75.0164],
+        ),
+        (45.0, Case::Antisymmetric, vec![14.6464, 26.8259, 51.7121]),
+        (
+            45.0,
+            Case::Cantilever,
+            vec![7.91382, 25.0000, 49.5950, 75.0000, 125.000],
+        ),
+        (0.0, Case::Symmetric, vec![8.72443, 25.0964, 51.3304]),
+        (0.0, Case::Antisymmetric, vec![19.8212, 25.0000, 53.9794]),
+    ];
+    for (sweep, case, want) in table {
+        let a = paper_airplane(sweep);
+        let r = fe(&a, case, Coupling::Coupled, want.len());
+        assert_row(&hz(&r), &want, 6e-6, &format!("sweep {sweep} {case}"));
+    }
+}
+
+/// The first five elastic frequencies against the exact boundary determinant, to 1e-7.
+#[track_caller]
+fn against_exact(m: &Model, case: Case, coupling: Coupling, what: &str) -> f64 {
+    let r = fe(m, case, coupling, 5);
+    let top = 1.02 * r.omega[4];
+    let exact = UniformWing::from_model(m)
+        .unwrap()
+        .frequencies(case, coupling, top, 6000)
+        .unwrap();
+    assert!(exact.len() >= 5, "{what}: {} exact roots", exact.len());
+    assert_fe(&r, &exact[..5], 1e-7, what);
+    r.omega
+        .iter()
+        .zip(&exact)
+        .map(|(a, b)| ((a - b) / b).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn uniform_wings_match_the_exact_determinant_in_every_case() {
+    let mut coupled = paper_airplane(45.0);
+    for s in &mut coupled.stations {
+        s.me = 0.25;
+    }
+    let mut worst = 0.0f64;
+    for (name, m) in [
+        ("airplane 45", paper_airplane(45.0)),
+        ("airplane 0", paper_airplane(0.0)),
+        ("airplane 30, me = 0.25", {
+            let mut c = coupled.clone();
+            c.sweep_deg = 30.0;
+            c
+        }),
+        ("airplane 45, me = 0.25", coupled.clone()),
+        ("free-free beam", model("free_free_beam.yaml")),
+    ] {
+        let swept = m.sweep_deg != 0.0;
+        for case in Case::ALL {
+            for coupling in [Coupling::Coupled, Coupling::Bending, Coupling::Torsion] {
+                if swept && case == Case::Symmetric && coupling == Coupling::Torsion {
+                    continue;
+                }
+                let what = format!("{name}: {case} {coupling}");
+                let d = against_exact(&m, case, coupling, &what);
+                println!("{what}: {d:.1e}");
+                worst = worst.max(d);
+            }
+        }
+    }
+    println!("worst relative difference from the exact determinant: {worst:.2e}");
+}
+
+#[test]
+fn issue_repros_have_every_mode() {
+    // Stiff bending, soft twist: the torsion modes 0.25, 0.75, 1.25 Hz, and no rigid mode.
+    let c = uniform(1.0, 1.0, 0.0, 1.0, 1.0e6, 1.0);
+    let r = fe(&c, Case::Cantilever, Coupling::Coupled, 3);
+    assert_eq!(r.rigid, 0);
+    assert_row(&r.hz(), &[0.25, 0.75, 1.25], 1e-10, "0.25 Hz cantilever");
+    // The paper airplane with EI × 1e7: the torsion modes stay where they were.
+    let mut stiff = paper_airplane(45.0);
+    for s in &mut stiff.stations {
+        s.ei *= 1e7;
+    }
+    let r = fe(&stiff, Case::Cantilever, Coupling::Coupled, 3);
+    assert_row(&r.hz(), &[25.0, 75.0, 125.0], 1e-9, "stiff airplane");
+    // Wing mass × 1e-5 on the fuselage: every mode is kept.
+    let mut light = paper_airplane(45.0);
+    for s in &mut light.stations {
+        s.m *= 1e-5;
+        s.im *= 1e-5;
+    }
+    let r = fe(&light, Case::Symmetric, Coupling::Coupled, 8);
+    assert_eq!((r.rigid, r.omega.len()), (2, 8));
+    assert!(r.omega.windows(2).all(|w| w[0] <= w[1]));
+}
+
+/// A massless uniform cantilever carrying point masses: the frequencies from the flexibility
+/// matrix, `K = F⁻¹` over the deflections and twists at the masses.
+fn stick(ei: f64, gj: f64, l: f64, masses: &[(f64, f64, f64, f64)]) -> (Model, Vec<f64>) {
+    let mut model = uniform(l, 0.0, 0.0, 0.0, ei, gj);
+    model.point_masses = masses
+        .iter()
+        .map(|&(x, mass, me, im)| PointMass {
+            name: String::new(),
+            x,
+            mass,
+            me,
+            im,
+        })
+        .collect();
+    model.validate().unwrap();
+    let n = masses.len();
+    let mut f = DMatrix::zeros(2 * n, 2 * n);
+    let mut mm = DMatrix::zeros(2 * n, 2 * n);
+    for i in 0..n {
+        for j in 0..n {
+            let (a, b) = (masses[i].0 * l, masses[j].0 * l);
+            let (a, b) = (a.min(b), a.max(b));
+            f[(i, j)] = a * a * (3.0 * b - a) / (6.0 * ei);
+            f[(n + i, n + j)] = a / gj;
+        }
+        let (_, mass, me, im) = masses[i];
+        mm[(i, i)] = mass;
+        mm[(i, n + i)] = me;
+        mm[(n + i, i)] = me;
+        mm[(n + i, n + i)] = im;
+    }
+    // F M v = v/ω²; with M = C Cᵀ, the symmetric Cᵀ F C has the same eigenvalues.
+    let c = Cholesky::new(mm).unwrap().l();
+    let s = c.transpose() * f * &c;
+    let mut w: Vec<f64> = SymmetricEigen::new(s)
+        .eigenvalues
+        .iter()
+        .map(|mu| 1.0 / mu.sqrt())
+        .collect();
+    w.sort_by(f64::total_cmp);
+    (model, w)
+}
+
+#[test]
+fn lumped_stick_models_match_their_flexibility_solutions() {
+    // One tip mass with tip inertia: ω² = 3EI/(m L³) and GJ/(J L).
+    let (ei, gj, l, mc, jc) = (3.0e4, 2.0e4, 2.0, 5.0, 0.8);
+    let (model, _) = stick(ei, gj, l, &[(1.0, mc, 0.0, jc)]);
+    let r = fe(&model, Case::Cantilever, Coupling::Coupled, 10);
+    assert_eq!(r.omega.len(), 2, "a tip mass has two finite modes");
+    let mut want = vec![(3.0 * ei / (mc * l.powi(3))).sqrt(), (gj / (jc * l)).sqrt()];
+    want.sort_by(f64::total_cmp);
+    assert_fe(&r, &want, 1e-10, "tip mass");
+    // Three masses with mass coupling, part way along the span.
+    let masses = [
+        (0.3, 2.0, 0.4, 0.5),
+        (0.62, 1.5, -0.3, 0.2),
+        (1.0, 1.0, 0.1, 0.05),
+    ];
+    let (model, want) = stick(3.0, 2.0, 1.0, &masses);
+    let r = fe(&model, Case::Cantilever, Coupling::Coupled, 10);
+    assert_eq!(r.omega.len(), 6);
+    assert_fe(&r, &want, 1e-10, "three coupled masses");
+}
+
+#[test]
+fn rigid_mode_counts_follow_the_root_conditions() {
+    use Case::*;
+    use Coupling::*;
+    let swept = paper_airplane(45.0);
+    let straight = paper_airplane(0.0);
+    let table = [
+        (&swept, Symmetric, Coupled, 2),
+        (&swept, Antisymmetric, Coupled, 1),
+        (&swept, Cantilever, Coupled, 0),
+        (&swept, Symmetric, Bending, 1),
+        (&swept, Antisymmetric, Bending, 0),
+        (&swept, Cantilever, Bending, 0),
+        (&swept, Antisymmetric, Torsion, 0),
+        (&swept, Cantilever, Torsion, 0),
+        (&straight, Symmetric, Coupled, 2),
+        (&straight, Antisymmetric, Coupled, 1),
+        (&straight, Symmetric, Bending, 1),
+        (&straight, Antisymmetric, Bending, 1),
+        (&straight, Symmetric, Torsion, 1),
+        (&straight, Antisymmetric, Torsion, 0),
+    ];
+    for (m, case, coupling, rigid) in table {
+        let r = fe(m, case, coupling, 2);
+        assert_eq!(r.rigid, rigid, "sweep {} {case} {coupling}", m.sweep_deg);
+        assert!(!r.spring_used);
+    }
+    assert_eq!(
+        reference::solve(&swept, Symmetric, Torsion, 2).unwrap_err(),
+        FemError::SweptSymmetricTorsion
+    );
+    // A suspension spring holds one rigid motion, in the symmetric case only.
+    for (base, coupling, rigid) in [
+        (&swept, Coupled, 1),
+        (&swept, Bending, 0),
+        (&straight, Torsion, 0),
+    ] {
+        let mut m = base.clone();
+        m.suspension = Suspension {
+            stiffness: 1.0e4,
+            e: 30.0,
+        };
+        let r = fe(&m, Symmetric, coupling, 2);
+        assert_eq!(r.rigid, rigid, "spring, {coupling}");
+        assert!(r.spring_used);
+        let r = fe(&m, Antisymmetric, coupling, 2);
+        assert!(!r.spring_used, "no spring in the antisymmetric case");
+    }
+    // A spring on the elastic axis does not see the root twist.
+    let mut m = straight.clone();
+    m.suspension = Suspension {
+        stiffness: 1.0e4,
+        e: 0.0,
+    };
+    assert_eq!(fe(&m, Symmetric, Torsion, 2).rigid, 1);
+}
+
+#[test]
+fn a_rigid_motion_without_mass_is_refused() {
+    // No twist inertia anywhere and no fuselage: the unswept airplane's pitch is massless.
+    let mut m = paper_airplane(0.0);
+    m.fuselage = Default::default();
+    for s in &mut m.stations {
+        s.im = 0.0;
+    }
+    m.validate().unwrap();
+    assert!(matches!(
+        reference::solve(&m, Case::Symmetric, Coupling::Coupled, 3),
+        Err(FemError::MasslessRigidMotion { .. })
+    ));
+    assert!(matches!(
+        reference::solve(&m, Case::Symmetric, Coupling::Torsion, 3),
+        Err(FemError::MasslessRigidMotion { .. })
+    ));
+    // Clamped, the same wing is fine (its bending modes are all it has).
+    let r = fe(&m, Case::Cantilever, Coupling::Coupled, 3);
+    assert_eq!(r.omega.len(), 3);
+}
+
+#[test]
+fn stiffness_scaling_scales_every_frequency() {
+    let mut wing = model("transport_wing.yaml");
+    wing.suspension = Suspension {
+        stiffness: 2.0e5,
+        e: 40.0,
+    };
+    for case in Case::ALL {
+        let base = fe(&wing, case, Coupling::Coupled, 6);
+        for s in [1e-12, 1e-6, 1e6, 1e12] {
+            let mut m = wing.clone();
+            for st in &mut m.stations {
+                st.ei *= s;
+                st.gj *= s;
+            }
+            m.suspension.stiffness *= s;
+            let r = fe(&m, case, Coupling::Coupled, 6);
+            assert_eq!(r.rigid, base.rigid, "{case}, s = {s}");
+            let want: Vec<f64> = base.omega.iter().map(|w| w * s.sqrt()).collect();
+            assert_row(&r.omega, &want, 1e-10, &format!("{case}, stiffness × {s}"));
+        }
+        // And mass scaling divides them by √s.
+        let mut m = wing.clone();
+        let s = 1e-8;
+        for st in &mut m.stations {
+            st.m *= s;
+            st.me *= s;
+            st.im *= s;
+        }
+        for p in &mut m.point_masses {
+            p.mass *= s;
+            p.me *= s;
+            p.im *= s;
+        }
+        m.fuselage.mass *= s;
+        m.fuselage.pitch_inertia *= s;
+        m.fuselage.roll_inertia *= s;
+        let r = fe(&m, case, Coupling::Coupled, 6);
+        let want: Vec<f64> = base.omega.iter().map(|w| w / s.sqrt()).collect();
+        assert_row(&r.omega, &want, 1e-10, &format!("{case}, mass × {s}"));
+    }
+}
+
+#[test]
+fn single_meshes_converge_at_the_order_of_the_elements() {
+    let a = paper_airplane(45.0);
+    let exact = UniformWing::from_model(&a)
+        .unwrap()
+        .frequencies(Case::Symmetric, Coupling::Coupled, 2.0 * PI * 80.0, 4000)
+        .unwrap();
+    for (order, elements) in [(Order::H4, 4), (Order::H6, 2), (Order::H8, 2)] {
+        let p = order.exponent();
+        let err: Vec<Vec<f64>> = (0..3)
+            .map(|level| {
+                let s = reference::solve_mesh(
+                    &a,
+                    Case::Symmetric,
+                    Coupling::Coupled,
+                    4,
+                    MeshSpec {
+                        elements,
+                        level,
+                        order,
+                    },
+                )
+                .unwrap();
+                // A finite-element frequency is an upper bound.
+                s.omega
+                    .iter()
+                    .zip(&exact)
+                    .map(|(w, e)| {
+                        assert!(*w >= e * (1.0 - 1e-13), "{order:?}: below exact");
+                        (w - e) / e
+                    })
+                    .collect()
+            })
+            .collect();
+        for mode in 0..4 {
+            let ratio = err[1][mode] / err[2][mode];
+            let observed = ratio.log2();
+            println!("{order:?} mode {}: observed order {observed:.2}", mode + 1);
+            assert!(
+                (observed - p as f64).abs() < 0.6,
+                "{order:?} mode {}: errors {:.2e} {:.2e} {:.2e}, order {observed:.2}",
+                mode + 1,
+                err[0][mode],
+                err[1][mode],
+                err[2][mode]
+            );
+        }
+    }
+}
+
+#[test]
+fn mode_shapes_match_the_closed_form() {
+    let w = uniform(1.0, 1.0, 0.0, 1.0, 1.0, 1.0);
+    let grid: Vec<f64> = (0..=20).map(|i| i as f64 / 20.0).collect();
+    let r = fe(&w, Case::Cantilever, Coupling::Bending, 3);
+    for n in 1..=3 {
+        let b = cantilever_beta(n);
+        let sig = (b.cosh() + b.cos()) / (b.sinh() + b.sin());
+        let f = |x: f64| (b * x).cosh() - (b * x).cos() - sig * ((b * x).sinh() - (b * x).sin());
+        // Unit modal mass: ∫ f² = f(1)²/4.
+        let scale = 2.0 / f(1.0).abs();
+        let s = r.shape(n - 1, &grid).unwrap();
+        let sign = s.y[20].signum() * f(1.0).signum();
+        for (i, &x) in grid.iter().enumerate() {
+            assert!(
+                (s.y[i] - sign * scale * f(x)).abs() < 1e-8,
+                "bending {n} at {x}"
+            );
+        }
+    }
+    let r = fe(&w, Case::Cantilever, Coupling::Torsion, 3);
+    for n in 1..=3 {
+        let k = (2 * n - 1) as f64 * PI / 2.0;
+        let s = r.shape(n - 1, &grid).unwrap();
+        let sign = s.phi[20].signum() * k.sin().signum();
+        for (i, &x) in grid.iter().enumerate() {
+            let want = sign * 2f64.sqrt() * (k * x).sin();
+            assert!(
+                (s.phi[i] - want).abs() < 1e-8,
+                "torsion {n} at {x}: {} vs {want}",
+                s.phi[i]
+            );
+        }
+    }
+    assert!(matches!(
+        r.shape(7, &grid),
+        Err(FemError::NoSuchMode { .. })
+    ));
+    assert!(matches!(
+        r.shape(0, &[0.5, 1.5]),
+        Err(FemError::BadGrid { .. })
+    ));
+}
+
+#[test]
+fn extreme_scales_give_numbers_or_a_typed_error() {
+    for l in [1e-300, 1e-150, 1e-30, 1e30, 1e150, 1e300] {
+        let mut m = paper_airplane(45.0);
+        m.semispan = l;
+        for case in Case::ALL {
+            match reference::solve(&m, case, Coupling::Coupled, 4) {
+                Ok(r) => assert!(
+                    r.omega.iter().chain(&r.uncertainty).all(|v| v.is_finite()),
+                    "L = {l}"
+                ),
+                Err(e) => assert!(
+                    matches!(e, FemError::OutOfRange { .. }),
+                    "L = {l}, {case}: {e}"
+                ),
+            }
+        }
+    }
+    let mut m = paper_airplane(45.0);
+    m.stations[0].ei = f64::NAN;
+    assert!(matches!(
+        reference::solve(&m, Case::Symmetric, Coupling::Coupled, 4),
+        Err(FemError::InvalidModel { .. })
+    ));
+}
+
+#[test]
+fn coincident_breakpoints_do_not_cost_digits() {
+    // A point mass a hair away from a station, and a near-step: the same frequencies as with
+    // the mass on the station, to the size of the shift.
+    let base = model("transport_wing.yaml");
+    let r0 = fe(&base, Case::Symmetric, Coupling::Coupled, 6);
+    for gap in [1e-4, 1e-7, 1e-10] {
+        let mut m = base.clone();
+        m.point_masses[0].x = 0.3 + gap;
+        let mut on = base.clone();
+        on.point_masses[0].x = 0.3;
+        let r = fe(&m, Case::Symmetric, Coupling::Coupled, 6);
+        let ro = fe(&on, Case::Symmetric, Coupling::Coupled, 6);
+        for (a, b) in r.omega.iter().zip(&ro.omega) {
+            assert!(
+                ((a - b) / b).abs() < 50.0 * gap + 1e-11,
+                "gap {gap}: {a} vs {b}"
+            );
+        }
+        assert!(r.uncertainty.iter().all(|&u| u < 1e-9), "gap {gap}");
+    }
+    assert_eq!(r0.omega.len(), 6);
+}
+
+#[test]
+fn ritz_against_the_reference_on_the_transport_wing() {
+    let wing = model("transport_wing.yaml");
+    println!("transport wing: (Ritz − FE)/FE for the first five elastic modes");
+    for case in Case::ALL {
+        let r = fe(&wing, case, Coupling::Coupled, 5);
+        print!("{case:>13} FE Hz   ");
+        for f in r.hz() {
+            print!(" {f:>10.5}");
+        }
+        println!();
+        for (n, m) in [(10, 8), (24, 24)] {
+            let s = run(&wing, case, Coupling::Coupled, n, m);
+            let ritz = elastic_rad(&s);
+            print!("{case:>13} N={n:<2} M={m:<2}");
+            for (w, e) in ritz.iter().zip(&r.omega) {
+                let d = (w - e) / e;
+                print!(" {d:>10.2e}");
+                // Ritz is an upper bound of the exact frequency.
+                assert!(d > -1e-9, "{case} N={n} M={m}: Ritz below the reference");
+                assert!(d < 5e-2, "{case} N={n} M={m}: {d}");
+            }
+            println!();
+        }
+    }
+}
