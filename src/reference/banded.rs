@@ -8,8 +8,9 @@
 //! `S = E − Cᵀ B⁻¹ C` (at most 2 × 2), the inertia of `A` is that of `D` plus that of `S`
 //! (Haynsworth), and `det A = det D · det S`.
 
-/// Most border coordinates a system may have (the free root motions: heave and pitch).
-pub const MAX_BORDER: usize = 2;
+/// Most border coordinates a system may have: the free root motions (at most two) and the
+/// unknowns of a few anchor nodes (see `mesh`).
+pub const MAX_BORDER: usize = 14;
 
 /// A symmetric matrix: lower band of half-width `bw` over `n` rows, a dense `n × k` border
 /// and a symmetric `k × k` corner.
@@ -185,9 +186,9 @@ pub struct Factor {
 
 /// Eigen-decomposition of a small symmetric matrix (cyclic Jacobi): eigenvalues and the
 /// eigenvectors as columns.
-fn small_eigen(a: &[[f64; KMAX]; KMAX], k: usize) -> ([f64; KMAX], [[f64; KMAX]; KMAX]) {
+fn small_eigen<const N: usize>(a: &[[f64; N]; N], k: usize) -> ([f64; N], [[f64; N]; N]) {
     let mut a = *a;
-    let mut v = [[0.0; KMAX]; KMAX];
+    let mut v = [[0.0; N]; N];
     for (i, row) in v.iter_mut().enumerate().take(k) {
         row[i] = 1.0;
     }
@@ -231,7 +232,7 @@ fn small_eigen(a: &[[f64; KMAX]; KMAX], k: usize) -> ([f64; KMAX], [[f64; KMAX];
             }
         }
     }
-    let mut e = [0.0; KMAX];
+    let mut e = [0.0; N];
     for i in 0..k {
         e[i] = a[i][i];
     }
@@ -303,18 +304,7 @@ impl Factor {
         }
         // The border's Schur complement.
         if kb > 0 {
-            let mut p = [[0.0; KMAX]; KMAX];
-            for a in 0..kb {
-                for b in 0..kb {
-                    p[a][b] = corner[a][b];
-                }
-            }
-            let inv = self.invert(&p, kb);
-            for a in 0..kb {
-                for b in 0..kb {
-                    self.s_inv[a][b] = inv[a][b];
-                }
-            }
+            self.s_inv = self.invert(&corner, kb);
         }
     }
 
@@ -366,18 +356,18 @@ impl Factor {
     /// Inverse of a small symmetric block through its eigen-decomposition, recording its
     /// inertia and determinant. An eigenvalue that is zero to rounding is replaced by a tiny
     /// negative one, a perturbation far below the rounding errors of the entries.
-    fn invert(&mut self, p: &[[f64; KMAX]; KMAX], size: usize) -> [[f64; KMAX]; KMAX] {
+    fn invert<const N: usize>(&mut self, p: &[[f64; N]; N], size: usize) -> [[f64; N]; N] {
         let (e, v) = if size == 1 {
-            let mut v = [[0.0; KMAX]; KMAX];
+            let mut v = [[0.0; N]; N];
             v[0][0] = 1.0;
-            let mut e = [0.0; KMAX];
+            let mut e = [0.0; N];
             e[0] = p[0][0];
             (e, v)
         } else {
             small_eigen(p, size)
         };
         let mag = e[..size].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let mut inv = [[0.0; KMAX]; KMAX];
+        let mut inv = [[0.0; N]; N];
         for (c, &lam) in e.iter().enumerate().take(size) {
             let floor = 1e-300f64.max(mag * f64::EPSILON * 1e-3);
             let lam = if lam.abs() < floor {
@@ -457,9 +447,8 @@ impl Factor {
         }
         // General block: X = C P⁻¹ for the rows below and the border rows.
         let rows = r1 - r0;
-        let mut c = [[0.0; KMAX]; 2 * KMAX + 32];
-        let mut x = [[0.0; KMAX]; 2 * KMAX + 32];
-        let rows = rows.min(c.len());
+        let mut c = vec![[0.0; KMAX]; rows];
+        let mut x = vec![[0.0; KMAX]; rows];
         for (jj, j) in (r0..r0 + rows).enumerate() {
             for cc in 0..size {
                 c[jj][cc] = if j - (i + cc) <= bw {
@@ -748,5 +737,16 @@ mod tests {
                 f.log_det
             );
         }
+    }
+}
+#[cfg(test)]
+impl Factor {
+    pub fn negative_rows(&self) -> Vec<(usize, f64)> {
+        self.blocks
+            .iter()
+            .filter(|b| b.1 == 1)
+            .map(|b| (b.0, 1.0 / self.pinv[b.2]))
+            .filter(|b| b.1 < 0.0)
+            .collect()
     }
 }

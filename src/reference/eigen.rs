@@ -175,6 +175,11 @@ impl<'a> Sturm<'a> {
                 what: "the eigenvalue search left a mode unresolved",
             });
         }
+        // Beyond about 1/ε times the first eigenvalue, K is rounding next to σM and a count
+        // there means nothing: such "eigenvalues" are the infinite ones of massless unknowns.
+        if let Some(&(first, _)) = out.first() {
+            out.retain(|b| b.0 <= first / (64.0 * f64::EPSILON));
+        }
         Ok(out)
     }
 
@@ -308,7 +313,9 @@ impl<'a> Sturm<'a> {
         let mut fallback = vec![false; brackets.len()];
         for (k, v) in values.iter_mut().enumerate() {
             let (lo, hi) = brackets[k];
-            let slack = 1e3 * f64::EPSILON * lmax.max(hi);
+            // A polish that went to another mode lands a gap away; rounding of the count moves
+            // the bracket by about ε λ_max (and a little more where pivot blocks were needed).
+            let slack = (1e3 * f64::EPSILON * lmax).max(1e-7 * hi);
             if !(v.is_finite() && *v >= lo - slack && *v <= hi + slack) {
                 *v = mid[k];
                 fallback[k] = true;
@@ -323,7 +330,7 @@ impl<'a> Sturm<'a> {
 
     /// The largest stiffness-to-mass ratio on the diagonal: a lower bound of the largest
     /// eigenvalue, and its order of magnitude.
-    fn diagonal_ratio(&self) -> f64 {
+    pub fn diagonal_ratio(&self) -> f64 {
         let (k, m) = (&self.sys.k, &self.sys.m);
         (0..k.order())
             .filter(|&i| m.diag(i) > 0.0)

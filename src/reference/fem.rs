@@ -77,7 +77,7 @@ impl Default for Options {
         Options {
             elements: None,
             min_levels: 3,
-            max_levels: 5,
+            max_levels: 6,
             tolerance: 1e-11,
             order: Order::default(),
         }
@@ -114,12 +114,18 @@ pub struct MeshSolution {
     pub spring_used: bool,
     /// Sturm counts (LDLᵀ factorizations) spent on the eigenvalues.
     pub factorizations: usize,
+    /// Rounding noise of the Sturm counts relative to the first eigenvalue: ε times the
+    /// ratio of the largest diagonal stiffness-to-mass ratio to it.
+    pub noise: f64,
     /// Eigenvalues whose polish failed its check (their value is the Sturm bracket's
     /// midpoint, good to the rounding of the count).
     pub unpolished: usize,
     lambda: Vec<f64>,
     /// Rounding allowance of each eigenvalue, relative.
     rounding: Vec<f64>,
+    /// Relative error of ω that refinement does not remove: unrefined short elements, and
+    /// strains computed from nodal values on the shortest element.
+    floor: f64,
     vectors: Vec<Vec<f64>>,
     system: System,
     scaled: Scaled,
@@ -240,9 +246,11 @@ fn mesh_solve(
     seeds: &[f64],
 ) -> Result<MeshSolution, FemError> {
     let system = System::new(scaled, plan, level, order)?;
+    let modes = scaled.finite_modes().map_or(modes, |n| n.min(modes));
     let mut st = Sturm::new(&system);
     let brackets = st.lowest(modes, seeds)?;
     let polished = st.polish(&brackets)?;
+    let noise = f64::EPSILON * st.diagonal_ratio() / brackets.first().map_or(1.0, |b| b.0);
     let factorizations = st.evaluations;
     let lambda = polished.values;
     let rounding = brackets
@@ -251,6 +259,7 @@ fn mesh_solve(
         .map(|(b, &f)| if f { (b.1 - b.0) / b.1 + 1e-9 } else { 0.0 })
         .collect();
     let unpolished = polished.fallback.iter().filter(|&&f| f).count();
+    let floor = 4.0 * f64::EPSILON / system.shortest_regular.max(f64::MIN_POSITIVE);
     let omega = lambda
         .iter()
         .map(|&l| {
@@ -272,8 +281,10 @@ fn mesh_solve(
         spring_used: scaled.root.spring_used,
         factorizations,
         unpolished,
+        noise,
         lambda,
         rounding,
+        floor,
         vectors: polished.vectors,
         system,
         scaled: scaled.clone(),
@@ -320,26 +331,48 @@ pub fn solve_with(
     let min_levels = options.min_levels.max(3);
     let max_levels = options.max_levels.clamp(min_levels, 12);
     let mut meshes: Vec<MeshSolution> = Vec::new();
-    let mut result: Option<(Vec<f64>, Vec<f64>)> = None;
+    // Rounding noise seen on a mesh that was too fine to trust (its eigenvalues rose above
+    // the coarser mesh's, which nested spaces forbid): a floor for the ones before it.
+    let mut noise = 0.0f64;
     for level in 0..max_levels {
         // The previous mesh's eigenvalues bound these from above (nested spaces), and the
         // change from the one before predicts how far below they lie.
         let seeds = seeds(&meshes);
         let want = meshes.last().map_or(modes, |m| m.lambda.len());
         let sol = mesh_solve(&scaled, &plan, level, options.order, want, &seeds)?;
+        if let Some(prev) = meshes.last() {
+            let rise = prev
+                .lambda
+                .iter()
+                .zip(&sol.lambda)
+                .map(|(a, b)| (b - a) / a)
+                .fold(0.0f64, f64::max);
+            if rise > 1e-12 || sol.lambda.len() < prev.lambda.len() {
+                noise = rise.max(1e-12);
+                break;
+            }
+        }
         meshes.push(sol);
         if meshes.len() >= 3 {
-            let r = extrapolate(&meshes, options.order.exponent());
-            let done = r.1.iter().all(|&u| u <= options.tolerance);
-            result = Some(r);
+            let done = extrapolate(&meshes, options.order.exponent())
+                .1
+                .iter()
+                .all(|&u| u <= options.tolerance);
             if meshes.len() as u32 >= min_levels && done {
                 break;
             }
         }
     }
-    let (lambda, rel) = result.ok_or(FemError::Numerical {
-        what: "fewer than three meshes were solved",
-    })?;
+    if meshes.len() < 2 {
+        return Err(FemError::Numerical {
+            what: "the meshes lost digits before two of them could be compared",
+        });
+    }
+    let (lambda, mut rel) = extrapolate(&meshes, options.order.exponent());
+    for u in &mut rel {
+        // A mesh 2× coarser in each direction has about 1/16 of the noise, but be generous.
+        *u += noise;
+    }
     let omega = lambda
         .iter()
         .map(|&l| {
@@ -398,28 +431,53 @@ fn seeds(meshes: &[MeshSolution]) -> Vec<f64> {
 fn extrapolate(meshes: &[MeshSolution], exponent: i32) -> (Vec<f64>, Vec<f64>) {
     let gain = 2f64.powi(exponent);
     let n = meshes.len();
+    if n == 2 {
+        // Only two usable meshes: the finer one, good to twice the change.
+        let (b, c) = (&meshes[0], &meshes[1]);
+        let count = b.lambda.len().min(c.lambda.len());
+        let lam = c.lambda[..count].to_vec();
+        let unc = (0..count)
+            .map(|i| {
+                (b.lambda[i] - c.lambda[i]).abs() / c.lambda[i]
+                    + 0.5 * c.rounding[i]
+                    + c.floor
+                    + ROUNDING
+            })
+            .collect();
+        return (lam, unc);
+    }
     let (a, b, c) = (&meshes[n - 3], &meshes[n - 2], &meshes[n - 1]);
     let count = a.lambda.len().min(b.lambda.len()).min(c.lambda.len());
     let mut lam = Vec::with_capacity(count);
     let mut unc = Vec::with_capacity(count);
     for i in 0..count {
         let (la, lb, lc) = (a.lambda[i], b.lambda[i], c.lambda[i]);
-        let r1 = lb + (lb - la) / (gain - 1.0);
-        let r2 = lc + (lc - lb) / (gain - 1.0);
-        // The difference of the two extrapolations, and never less than the last correction
-        // would be if the meshes were not yet in the h⁴ regime (ratio of changes far from 16).
-        let d1 = la - lb;
-        let d2 = lb - lc;
-        let mut e = (r2 - r1).abs();
+        let (d1, d2) = (la - lb, lb - lc);
+        let r1 = lb + d1 / (gain - 1.0);
+        let r2 = lc + d2 / (gain - 1.0);
         let ratio = d1 / d2;
-        let asymptotic = d2.abs() <= 1e-13 * lc || (0.5 * gain..=2.0 * gain).contains(&ratio);
-        if !asymptotic {
-            e = e.max((lc - r2).abs());
-        }
-        lam.push(r2);
+        let (value, e) = if d2.abs() <= 1e-13 * lc.abs() && d1.abs() <= 1e-11 * lc.abs() {
+            // Converged to rounding.
+            (lc, d2.abs() + d1.abs() / gain)
+        } else if (0.5 * gain..=2.0 * gain).contains(&ratio) {
+            // The h^p regime: the extrapolation, good to the change between the last two.
+            (r2, (r2 - r1).abs())
+        } else if ratio > 2.0 * gain {
+            // Converging faster than h^p (the leading term is vanishing): the last correction.
+            (r2, (r2 - r1).abs() + d2.abs() / gain)
+        } else if ratio > 1.0 {
+            // Not yet in the h^p regime (the mesh does not resolve the mode's scale): the
+            // geometric tail with the observed ratio, which the true one only exceeds.
+            let tail = d2 / (ratio - 1.0);
+            (lc - tail, 2.0 * tail.abs())
+        } else {
+            // Not converging monotonically: the finest mesh, with the last two changes.
+            (lc, d1.abs() + d2.abs())
+        };
+        lam.push(value);
         // Relative in ω = √λ: half the relative change in λ.
         let round = a.rounding[i].max(b.rounding[i]).max(c.rounding[i]);
-        unc.push(0.5 * (e / r2.abs() + round) + ROUNDING);
+        unc.push(0.5 * (e / value.abs() + round) + c.floor + ROUNDING);
     }
     (lam, unc)
 }

@@ -34,13 +34,11 @@
 
 use super::FemError;
 use super::banded::{Bordered, MAX_BORDER};
+use super::element::{Element, LOCAL, Local};
 use crate::model::{Case, Coupling, Model};
 
 /// Breakpoints closer than this (in ξ) are one.
 const MERGE: f64 = 1e-12;
-/// A base interval shorter than this fraction of the target element length is a single short
-/// element, never refined (its share of the discretization error is negligible).
-const SHORT: f64 = 0.05;
 /// Sines of sweep below this are unswept where that changes which root motions exist (the
 /// same rule as the Ritz solver's, so both count the same rigid modes).
 const UNSWEPT: f64 = 1e-12;
@@ -378,8 +376,40 @@ impl Scaled {
         })
     }
 
+    /// An upper bound of the number of finite elastic eigenvalues when the wing carries no
+    /// distributed inertia in the fields analysed (a stick model): the rank of the mass is at
+    /// most the point masses' ranks plus the free root motions. `None` when unbounded.
+    pub fn finite_modes(&self) -> Option<usize> {
+        let distributed = self
+            .stations
+            .iter()
+            .any(|(_, c)| (self.bending && c.m > 0.0) || (self.torsion && c.im > 0.0));
+        if distributed {
+            return None;
+        }
+        // A point mass at the root moves with the root coordinates, counted below.
+        let lumps: usize = self
+            .lumps
+            .iter()
+            .filter(|p| p.x > MERGE)
+            .map(|p| match (self.bending, self.torsion) {
+                (true, true) => {
+                    let det = p.my * p.mp - p.myp * p.myp;
+                    if p.my > 0.0 && p.mp > 0.0 && det > 1e-12 * p.my * p.mp {
+                        2
+                    } else {
+                        (p.my > 0.0 || p.mp > 0.0) as usize
+                    }
+                }
+                (true, false) => (p.my > 0.0) as usize,
+                _ => (p.mp > 0.0) as usize,
+            })
+            .sum();
+        Some((lumps + self.root.cols.len()).saturating_sub(self.root.rigid))
+    }
+
     /// Scaled properties at ξ within station interval `st`.
-    fn coef(&self, st: usize, xi: f64) -> Coef {
+    pub fn coef(&self, st: usize, xi: f64) -> Coef {
         let (x0, c0) = self.stations[st];
         let (x1, c1) = self.stations[st + 1];
         let t = ((xi - x0) / (x1 - x0)).clamp(0.0, 1.0);
@@ -396,12 +426,18 @@ pub struct Plan {
     pub station: Vec<usize>,
     /// Point masses (indices into `Scaled::lumps`) at each breakpoint.
     pub lumps_at: Vec<Vec<usize>>,
-    /// Elements of each base interval at level 0, and whether it is a short element.
-    pub base: Vec<(usize, bool)>,
+    /// Nodes of each base interval on the coarsest mesh (both ends included), and whether it
+    /// is a single short element, never refined.
+    pub base: Vec<(Vec<f64>, bool)>,
 }
 
+/// A base interval shorter than this fraction of the target element length is one element
+/// whose far node is measured from its near node (see the module docs), never refined.
+const SHORT: f64 = 0.25;
+
 impl Plan {
-    /// `elements`: the target number of elements over the span at level 0.
+    /// `elements`: the target number of elements over the span (for the wave resolution) on
+    /// the coarsest mesh.
     pub fn new(s: &Scaled, elements: usize) -> Plan {
         let mut cand: Vec<(f64, bool)> = s.stations.iter().map(|st| (st.0, true)).collect();
         cand.extend(s.lumps.iter().map(|p| (p.x, false)));
@@ -435,25 +471,40 @@ impl Plan {
             lumps_at[nearest(p.x)].push(i);
         }
         let xs: Vec<f64> = s.stations.iter().map(|st| st.0).collect();
+        let station: Vec<usize> = breaks
+            .windows(2)
+            .map(|w| {
+                let mid = 0.5 * (w[0] + w[1]);
+                // The station interval of positive length that contains the midpoint.
+                (0..xs.len() - 1)
+                    .filter(|&i| xs[i + 1] > xs[i] && xs[i] <= mid && mid <= xs[i + 1])
+                    .next_back()
+                    .or_else(|| (0..xs.len() - 1).rfind(|&i| xs[i + 1] > xs[i] && xs[i] <= mid))
+                    .unwrap_or(0)
+            })
+            .collect();
         let h = 1.0 / elements.max(1) as f64;
-        let mut station = Vec::new();
-        let mut base = Vec::new();
-        for w in breaks.windows(2) {
-            let mid = 0.5 * (w[0] + w[1]);
-            // The station interval of positive length that contains the midpoint.
-            let st = (0..xs.len() - 1)
-                .filter(|&i| xs[i + 1] > xs[i] && xs[i] <= mid && mid <= xs[i + 1])
-                .last()
-                .or_else(|| (0..xs.len() - 1).rfind(|&i| xs[i + 1] > xs[i] && xs[i] <= mid))
-                .unwrap_or(0);
-            station.push(st);
-            let len = w[1] - w[0];
-            if len < SHORT * h {
-                base.push((1, true));
-            } else {
-                base.push((((len / h) - 1e-9).ceil().max(1.0) as usize, false));
-            }
-        }
+        let base = breaks
+            .windows(2)
+            .map(|w| {
+                let len = w[1] - w[0];
+                if len < SHORT * h {
+                    (vec![w[0], w[1]], true)
+                } else {
+                    let n = ((len / h - 1e-9).ceil() as usize).max(1);
+                    let nodes = (0..=n)
+                        .map(|k| {
+                            if k == n {
+                                w[1]
+                            } else {
+                                w[0] + len * k as f64 / n as f64
+                            }
+                        })
+                        .collect();
+                    (nodes, false)
+                }
+            })
+            .collect();
         Plan {
             breaks,
             station,
@@ -515,16 +566,11 @@ impl Order {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Elem {
     pub station: usize,
-    pub short: bool,
 }
 
 /// A linear combination of unknowns: `(index, coefficient)`; indices `≥ n_band` are root
 /// coordinates.
 pub type Combo = Vec<(usize, f64)>;
-
-/// Most local unknowns of one element: 4 Hermite + 2 bubbles, 2 nodal twists + 3 bubbles.
-const LOCAL: usize = 11;
-type Local = [[f64; LOCAL]; LOCAL];
 
 /// The assembled system of one mesh.
 #[derive(Debug, Clone)]
@@ -540,135 +586,17 @@ pub struct System {
     /// The unknowns are `D x`, with `x` the scaled unknowns of `k` and `m`.
     pub d: Vec<f64>,
     pub rigid: usize,
-    /// What strains each element, over its local order (see `element`).
+    /// The shortest element measured from the root's rigid motion (elements measured from an
+    /// anchor lose no digits to their size).
+    pub shortest_regular: f64,
+    /// What strains each element, over its compact local order.
     k_combo: Vec<Vec<Combo>>,
-    /// `(EI, GJ)` scaled, at the Gauss points of each element.
-    rigidity: Vec<Vec<(f64, f64)>>,
-    rule: Vec<(f64, f64)>,
-    nbb: usize,
-    has_bending: bool,
+    /// The elements' shapes.
+    elements: Vec<Element>,
+    /// Positions in the full local order of the compact local unknowns.
+    keep: Vec<usize>,
     /// The spring-held root coordinate and its stiffness.
     spring: Option<(usize, f64)>,
-}
-
-/// Gauss–Legendre nodes and weights on [0, 1] with `n` points (exact to degree 2n − 1), the
-/// nodes found by Newton's method on the Legendre polynomial from Chebyshev-like guesses.
-pub fn gauss(n: usize) -> Vec<(f64, f64)> {
-    let mut out = Vec::with_capacity(n);
-    for i in 0..n {
-        let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        let mut dp = 1.0;
-        for _ in 0..100 {
-            // P_n(x) and P_n'(x) by the three-term recurrence.
-            let (mut p0, mut p1) = (1.0, x);
-            for k in 2..=n {
-                let k = k as f64;
-                let p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            let pn = if n == 0 { 1.0 } else { p1 };
-            let pm = if n == 0 { 0.0 } else { p0 };
-            dp = n as f64 * (x * pn - pm) / (x * x - 1.0);
-            let step = pn / dp;
-            x -= step;
-            if step.abs() < 1e-16 {
-                break;
-            }
-        }
-        let w = 2.0 / ((1.0 - x * x) * dp * dp);
-        out.push((0.5 * (1.0 - x), 0.5 * w));
-    }
-    out.sort_by(|a, b| a.0.total_cmp(&b.0));
-    out
-}
-
-/// Shape functions of one element at `t ∈ [0, 1]` (length h in ξ): bending values and
-/// second ξ-derivatives over `[ŷa, ŷ'a, ŷb, ŷ'b, bubbles…]`, twist values and first
-/// ξ-derivatives over `[φa, φb, bubbles…]`.
-struct Shapes {
-    n: [f64; 6],
-    n2: [f64; 6],
-    p: [f64; 5],
-    p1: [f64; 5],
-}
-
-fn shapes(t: f64, h: f64) -> Shapes {
-    let (t2, t3) = (t * t, t * t * t);
-    let u = 2.0 * t - 1.0;
-    let leg = [
-        1.0,
-        u,
-        0.5 * (3.0 * u * u - 1.0),
-        0.5 * (5.0 * u * u * u - 3.0 * u),
-    ];
-    let w = t2 * (1.0 - t) * (1.0 - t);
-    Shapes {
-        n: [
-            1.0 - 3.0 * t2 + 2.0 * t3,
-            h * (t - 2.0 * t2 + t3),
-            3.0 * t2 - 2.0 * t3,
-            h * (t3 - t2),
-            // Curvature P2 and P3 (in ξ), so the values carry h².
-            h * h * 0.5 * w,
-            h * h * w * (t - 0.5),
-        ],
-        n2: [
-            (12.0 * t - 6.0) / (h * h),
-            (6.0 * t - 4.0) / h,
-            (6.0 - 12.0 * t) / (h * h),
-            (6.0 * t - 2.0) / h,
-            leg[2],
-            leg[3],
-        ],
-        p: [
-            1.0 - t,
-            t,
-            0.25 * (u * u - 1.0),
-            0.25 * u * (u * u - 1.0),
-            (5.0 * u * u - 1.0) * (u * u - 1.0) / 16.0,
-        ],
-        p1: [-1.0 / h, 1.0 / h, leg[1] / h, leg[2] / h, leg[3] / h],
-    }
-}
-
-/// Element matrices over the local order `[ŷa, ŷ'a, ŷb, ŷ'b, bending bubbles, φa, φb, twist
-/// bubbles]` (bubbles only as many as `order` has): stiffness and mass.
-fn element(
-    s: &Scaled,
-    order: Order,
-    st: usize,
-    xa: f64,
-    h: f64,
-    rule: &[(f64, f64)],
-) -> (Local, Local) {
-    let nbend = 4 + order.bending_bubbles();
-    let ntw = 2 + order.twist_bubbles();
-    let mut ke = [[0.0; LOCAL]; LOCAL];
-    let mut me = [[0.0; LOCAL]; LOCAL];
-    for &(t, w) in rule {
-        let c = s.coef(st, xa + t * h);
-        let wh = w * h;
-        let sh = shapes(t, h);
-        for i in 0..nbend {
-            for j in 0..nbend {
-                ke[i][j] += wh * c.ei * sh.n2[i] * sh.n2[j];
-                me[i][j] += wh * c.m * sh.n[i] * sh.n[j];
-            }
-            for j in 0..ntw {
-                let v = wh * c.me * sh.n[i] * sh.p[j];
-                me[i][nbend + j] += v;
-                me[nbend + j][i] += v;
-            }
-        }
-        for i in 0..ntw {
-            for j in 0..ntw {
-                ke[nbend + i][nbend + j] += wh * c.gj * sh.p1[i] * sh.p1[j];
-                me[nbend + i][nbend + j] += wh * c.im * sh.p[i] * sh.p[j];
-            }
-        }
-    }
-    (ke, me)
 }
 
 /// The combination `Σ f c` of combos.
@@ -708,40 +636,67 @@ fn scatter(a: &mut Bordered, combos: &[&Combo], mat: &Local) {
 
 impl System {
     pub fn new(s: &Scaled, plan: &Plan, level: u32, order: Order) -> Result<System, FemError> {
-        // Nodes and elements.
+        // Nodes and elements; every coarse element is split 2^level times.
         let mut nodes = vec![0.0];
         let mut elems = Vec::new();
         let mut node_of_break = vec![0usize];
-        for (i, w) in plan.breaks.windows(2).enumerate() {
-            let (n, short) = plan.base[i];
-            let n = if short { 1 } else { n << level };
-            for e in 1..=n {
-                let x = if e == n {
-                    w[1]
-                } else {
-                    w[0] + (w[1] - w[0]) * e as f64 / n as f64
-                };
-                nodes.push(x);
-                elems.push(Elem {
-                    station: plan.station[i],
-                    short,
-                });
+        for (i, (coarse, _)) in plan.base.iter().enumerate() {
+            let split = 1usize << level;
+            for c in coarse.windows(2) {
+                for e in 1..=split {
+                    let x = if e == split {
+                        c[1]
+                    } else {
+                        c[0] + (c[1] - c[0]) * e as f64 / split as f64
+                    };
+                    nodes.push(x);
+                    elems.push(Elem {
+                        station: plan.station[i],
+                    });
+                }
             }
             node_of_break.push(nodes.len() - 1);
         }
         let (bend, tors) = (s.bending, s.torsion);
         let nbb = if bend { order.bending_bubbles() } else { 0 };
         let ntb = if tors { order.twist_bubbles() } else { 0 };
-        let per_elem = 2 * bend as usize + tors as usize + nbb + ntb;
-        let nb = elems.len() * per_elem;
-        let kb = s.root.cols.len();
+        let per_node = 2 * bend as usize + tors as usize;
+        let k_root = s.root.cols.len();
+        // Anchors: the near node of each run of short base intervals (not at the root, whose
+        // motion is the reference of every node already). Every node of the run is measured
+        // from the anchor's rigid extrapolation, and the anchor's unknowns join the border.
+        let mut star: Vec<Option<usize>> = vec![None; nodes.len()];
+        let mut anchors: Vec<usize> = Vec::new();
+        let max_anchors = (MAX_BORDER - k_root) / per_node.max(1);
+        let mut bi = 0;
+        while bi < plan.base.len() {
+            if !plan.base[bi].1 {
+                bi += 1;
+                continue;
+            }
+            let start = bi;
+            while bi < plan.base.len() && plan.base[bi].1 {
+                bi += 1;
+            }
+            if start == 0 || anchors.len() >= max_anchors {
+                continue;
+            }
+            let j = anchors.len();
+            let a = node_of_break[start];
+            anchors.push(a);
+            for slot in star.iter_mut().take(node_of_break[bi] + 1).skip(a) {
+                *slot = Some(j);
+            }
+        }
+        let kb = k_root + anchors.len() * per_node;
+        let nb = elems.len() * (nbb + ntb) + (nodes.len() - 1 - anchors.len()) * per_node;
         // The rigid motion of the root coordinates at ξ: component 0 ŷ, 1 ŷ', 2 φ.
         let rigid_at = |comp: usize, xi: f64| -> Combo {
             let on = if comp == 2 { tors } else { bend };
             if !on {
                 return Vec::new();
             }
-            (0..kb)
+            (0..k_root)
                 .filter_map(|c| {
                     let col = s.root.cols[c];
                     let v = match comp {
@@ -753,60 +708,80 @@ impl System {
                 })
                 .collect()
         };
+        let anchor_range = |j: usize| nb + k_root + j * per_node..nb + k_root + (j + 1) * per_node;
         let mut node_combo: Vec<[Combo; 3]> =
             vec![[rigid_at(0, 0.0), rigid_at(1, 0.0), rigid_at(2, 0.0)]];
         let mut bubbles = Vec::with_capacity(elems.len());
         // Stiffness combos per element over the local order of `element`.
         let mut k_combo: Vec<Vec<Combo>> = Vec::with_capacity(elems.len());
         let mut next = 0usize;
-        for (e, el) in elems.iter().enumerate() {
-            let h = nodes[e + 1] - nodes[e];
+        for e in 0..elems.len() {
+            let b = e + 1;
+            let xb = nodes[b];
             let mut take = |count: usize| -> Vec<usize> {
                 next += count;
                 (next - count..next).collect()
             };
             let bb = take(nbb);
             let tb = take(ntb);
-            let oy = take(bend as usize).first().copied();
-            let ot = take(bend as usize).first().copied();
-            let op = take(tors as usize).first().copied();
+            let anchor_of_b = anchors.iter().position(|&a| a == b);
+            let own: Vec<usize> = match anchor_of_b {
+                Some(j) => anchor_range(j).collect(),
+                None => take(per_node),
+            };
+            let mut it = own.iter().copied();
+            let oy = if bend { it.next() } else { None };
+            let ot = if bend { it.next() } else { None };
+            let op = if tors { it.next() } else { None };
             let unit =
                 |o: Option<usize>| -> Combo { o.map(|i| vec![(i, 1.0)]).unwrap_or_default() };
-            let a = node_combo[e].clone();
-            let nc = if el.short {
-                // Measured from the rigid extrapolation of node a.
-                [
-                    combine(&[(1.0, &a[0]), (h, &a[1]), (1.0, &unit(oy))]),
-                    combine(&[(1.0, &a[1]), (1.0, &unit(ot))]),
-                    combine(&[(1.0, &a[2]), (1.0, &unit(op))]),
-                ]
-            } else {
-                // Measured from the rigid motion of the root.
-                let xb = nodes[e + 1];
-                [
+            let nc = match (star[b], anchor_of_b) {
+                (Some(j), None) => {
+                    // Measured from the rigid extrapolation of the anchor.
+                    let a = node_combo[anchors[j]].clone();
+                    let d = xb - nodes[anchors[j]];
+                    [
+                        combine(&[(1.0, &a[0]), (d, &a[1]), (1.0, &unit(oy))]),
+                        combine(&[(1.0, &a[1]), (1.0, &unit(ot))]),
+                        combine(&[(1.0, &a[2]), (1.0, &unit(op))]),
+                    ]
+                }
+                _ => [
+                    // Measured from the rigid motion of the root.
                     combine(&[(1.0, &unit(oy)), (1.0, &rigid_at(0, xb))]),
                     combine(&[(1.0, &unit(ot)), (1.0, &rigid_at(1, xb))]),
                     combine(&[(1.0, &unit(op)), (1.0, &rigid_at(2, xb))]),
-                ]
+                ],
             };
             // What strains the element: everything but rigid motions, which are dropped
-            // structurally (the root coordinates; for a short element, node a as a whole).
-            let band = |c: &Combo| -> Combo { c.iter().copied().filter(|x| x.0 < nb).collect() };
-            let (ka, kbn): ([Combo; 3], [Combo; 3]) = if el.short {
-                (Default::default(), [unit(oy), unit(ot), unit(op)])
-            } else {
-                (
-                    [band(&a[0]), band(&a[1]), band(&a[2])],
-                    [band(&nc[0]), band(&nc[1]), band(&nc[2])],
-                )
+            // structurally: the root's (common to every node), and an anchor's when both
+            // nodes are measured from it.
+            let common = match (star[e], star[b]) {
+                (Some(i), Some(j)) if i == j => Some(anchor_range(j)),
+                _ => None,
             };
+            let strain_part = |c: &Combo| -> Combo {
+                c.iter()
+                    .copied()
+                    .filter(|x| {
+                        !(nb..nb + k_root).contains(&x.0)
+                            && !common.as_ref().is_some_and(|r| r.contains(&x.0))
+                    })
+                    .collect()
+            };
+            let a = &node_combo[e];
             let mut kc: Vec<Combo> = Vec::with_capacity(LOCAL);
             if bend {
-                kc.extend([ka[0].clone(), ka[1].clone(), kbn[0].clone(), kbn[1].clone()]);
+                kc.extend([
+                    strain_part(&a[0]),
+                    strain_part(&a[1]),
+                    strain_part(&nc[0]),
+                    strain_part(&nc[1]),
+                ]);
                 kc.extend(bb.iter().map(|&i| vec![(i, 1.0)]));
             }
             if tors {
-                kc.extend([ka[2].clone(), kbn[2].clone()]);
+                kc.extend([strain_part(&a[2]), strain_part(&nc[2])]);
                 kc.extend(tb.iter().map(|&i| vec![(i, 1.0)]));
             }
             k_combo.push(kc);
@@ -835,27 +810,22 @@ impl System {
         }
         let mut k = Bordered::zeros(nb, bw, kb);
         let mut m = Bordered::zeros(nb, bw, kb);
-        let rule = gauss(6);
-        let mut rigidity = Vec::with_capacity(elems.len());
+        let nbend = 4 + order.bending_bubbles();
+        let keep: Vec<usize> = (0..nbend)
+            .filter(|_| bend)
+            .chain((nbend..nbend + 2 + order.twist_bubbles()).filter(|_| tors))
+            .collect();
+        let mut elements = Vec::with_capacity(elems.len());
         for (e, el) in elems.iter().enumerate() {
-            let h = nodes[e + 1] - nodes[e];
-            rigidity.push(
-                rule.iter()
-                    .map(|&(t, _)| {
-                        let c = s.coef(el.station, nodes[e] + t * h);
-                        (c.ei, c.gj)
-                    })
-                    .collect(),
-            );
-            let (ke, me) = element(
+            let (element, ke, me) = Element::new(
                 s,
-                order,
                 el.station,
                 nodes[e],
                 nodes[e + 1] - nodes[e],
-                &rule,
+                order.bending_bubbles(),
+                order.twist_bubbles(),
             );
-            // Mass: absolute values over the same local order as the stiffness.
+            elements.push(element);
             let (a, b) = (&node_combo[e], &node_combo[e + 1]);
             let bub: Vec<Combo> = bubbles[e]
                 .0
@@ -872,7 +842,7 @@ impl System {
                 mc.extend([&a[2], &b[2]]);
                 mc.extend(bub[nbb..].iter());
             }
-            let (ke, me) = compact(&ke, &me, bend, tors, order);
+            let (ke, me) = compact(&ke, &me, &keep);
             scatter(&mut m, &mc, &me);
             let kr: Vec<&Combo> = k_combo[e].iter().collect();
             scatter(&mut k, &kr, &ke);
@@ -903,7 +873,7 @@ impl System {
         mat[2][2] = f[3];
         scatter(&mut m, &[&r[0], &theta, &roll], &mat);
         // The suspension spring on the root coordinate it holds.
-        let spring = (s.root.rigid < kb).then_some((nb + kb - 1, s.root.spring));
+        let spring = (s.root.rigid < k_root).then_some((nb + k_root - 1, s.root.spring));
         if let Some((i, v)) = spring {
             k.add_sym(i, i, v);
         }
@@ -914,8 +884,9 @@ impl System {
         let mut d = vec![1.0; nb + kb];
         for (i, di) in d.iter_mut().enumerate() {
             let (kd, md) = (k.diag(i), m.diag(i));
-            let v = if i < nb || md <= 0.0 { kd } else { md };
-            if !v.is_finite() || (i < nb && v <= 0.0) {
+            let root = (nb..nb + k_root).contains(&i);
+            let v = if !root || md <= 0.0 { kd } else { md };
+            if !v.is_finite() || (!root && v <= 0.0) {
                 return Err(FemError::Numerical {
                     what: "a nodal unknown has no stiffness",
                 });
@@ -936,7 +907,12 @@ impl System {
                 what: "an element matrix",
             });
         }
+        let shortest_regular = (0..elems.len())
+            .filter(|&e| star[e].is_none() || star[e + 1].is_none())
+            .map(|e| nodes[e + 1] - nodes[e])
+            .fold(1.0f64, f64::min);
         Ok(System {
+            shortest_regular,
             nodes,
             elems,
             node_combo,
@@ -946,46 +922,27 @@ impl System {
             d,
             rigid,
             k_combo,
-            rigidity,
-            rule,
-            nbb,
-            has_bending: bend,
+            elements,
+            keep,
             spring,
         })
     }
 
-    /// The strain energy form `xᵀ K y` of two vectors of scaled unknowns, evaluated from the
-    /// curvatures and twist rates at the Gauss points rather than through the matrix: a
-    /// smooth field's curvature is a difference of nodal values over h², so it loses digits
-    /// like 1/h², while the matrix form loses them like 1/h⁴.
+    /// The strain energy form `xᵀ K y` of two vectors of scaled unknowns, evaluated element
+    /// by element from the nodal differences that make the curvature and twist rate rather
+    /// than through the matrix: a smooth field loses digits like 1/h² that way, like 1/h⁴
+    /// through the matrix.
     pub fn strain(&self, x: &[f64], y: &[f64]) -> f64 {
-        let nbend = if self.has_bending { 4 + self.nbb } else { 0 };
         let val = |v: &[f64], c: &Combo| c.iter().map(|&(i, f)| f * self.d[i] * v[i]).sum::<f64>();
         let mut total = 0.0;
-        let (mut lx, mut ly) = (Vec::with_capacity(LOCAL), Vec::with_capacity(LOCAL));
         for (e, kc) in self.k_combo.iter().enumerate() {
-            let h = self.nodes[e + 1] - self.nodes[e];
-            lx.clear();
-            ly.clear();
-            lx.extend(kc.iter().map(|c| val(x, c)));
-            ly.extend(kc.iter().map(|c| val(y, c)));
-            let mut sum = 0.0;
-            for (q, &(t, w)) in self.rule.iter().enumerate() {
-                let sh = shapes(t, h);
-                let (ei, gj) = self.rigidity[e][q];
-                let (mut kx, mut ky) = (0.0, 0.0);
-                for i in 0..nbend {
-                    kx += sh.n2[i] * lx[i];
-                    ky += sh.n2[i] * ly[i];
-                }
-                let (mut px, mut py) = (0.0, 0.0);
-                for j in 0..kc.len() - nbend {
-                    px += sh.p1[j] * lx[nbend + j];
-                    py += sh.p1[j] * ly[nbend + j];
-                }
-                sum += w * (ei * kx * ky + gj * px * py);
+            let mut lx = [0.0; LOCAL];
+            let mut ly = [0.0; LOCAL];
+            for (c, &slot) in kc.iter().zip(&self.keep) {
+                lx[slot] = val(x, c);
+                ly[slot] = val(y, c);
             }
-            total += h * sum;
+            total += self.elements[e].strain(&lx, &ly);
         }
         if let Some((i, v)) = self.spring {
             total += v * self.d[i] * x[i] * self.d[i] * y[i];
@@ -993,37 +950,46 @@ impl System {
         total
     }
 
-    /// Nodal values `(ŷ, ŷ', φ)` and bubble amplitudes of a vector of scaled unknowns.
+    /// The displacement field of a vector of scaled unknowns.
     pub fn nodal(&self, x: &[f64]) -> Field {
         let val = |c: &Combo| c.iter().map(|&(i, v)| v * self.d[i] * x[i]).sum::<f64>();
+        let values: Vec<[f64; 3]> = self
+            .node_combo
+            .iter()
+            .map(|c| [val(&c[0]), val(&c[1]), val(&c[2])])
+            .collect();
+        let locals = self
+            .bubbles
+            .iter()
+            .enumerate()
+            .map(|(e, (b, t))| {
+                let el = &self.elements[e];
+                let nb = el.bending_unknowns();
+                let mut l = [0.0; LOCAL];
+                let (a, c) = (values[e], values[e + 1]);
+                l[..4].copy_from_slice(&[a[0], a[1], c[0], c[1]]);
+                for (j, &i) in b.iter().enumerate() {
+                    l[4 + j] = self.d[i] * x[i];
+                }
+                l[nb] = a[2];
+                l[nb + 1] = c[2];
+                for (j, &i) in t.iter().enumerate() {
+                    l[nb + 2 + j] = self.d[i] * x[i];
+                }
+                l
+            })
+            .collect();
         Field {
             nodes: self.nodes.clone(),
-            values: self
-                .node_combo
-                .iter()
-                .map(|c| [val(&c[0]), val(&c[1]), val(&c[2])])
-                .collect(),
-            bubbles: self
-                .bubbles
-                .iter()
-                .map(|(b, t)| {
-                    let g = |i: &usize| self.d[*i] * x[*i];
-                    (b.iter().map(g).collect(), t.iter().map(g).collect())
-                })
-                .collect(),
+            elements: self.elements.clone(),
+            locals,
         }
     }
 }
 
 /// Drop the rows and columns of the fields that are absent from the local element matrices,
 /// so they match the local order of the combos.
-fn compact(ke: &Local, me: &Local, bend: bool, tors: bool, order: Order) -> (Local, Local) {
-    let nbend = 4 + order.bending_bubbles();
-    let ntw = 2 + order.twist_bubbles();
-    let keep: Vec<usize> = (0..nbend)
-        .filter(|_| bend)
-        .chain((nbend..nbend + ntw).filter(|_| tors))
-        .collect();
+fn compact(ke: &Local, me: &Local, keep: &[usize]) -> (Local, Local) {
     let mut k = [[0.0; LOCAL]; LOCAL];
     let mut m = [[0.0; LOCAL]; LOCAL];
     for (a, &i) in keep.iter().enumerate() {
@@ -1035,12 +1001,12 @@ fn compact(ke: &Local, me: &Local, bend: bool, tors: bool, order: Order) -> (Loc
     (k, m)
 }
 
-/// A discrete displacement field: nodal `(ŷ, ŷ', φ)` and the bubbles of each element.
+/// A discrete displacement field: the local values of every element.
 #[derive(Debug, Clone)]
 pub struct Field {
     nodes: Vec<f64>,
-    values: Vec<[f64; 3]>,
-    bubbles: Vec<(Vec<f64>, Vec<f64>)>,
+    elements: Vec<Element>,
+    locals: Vec<[f64; LOCAL]>,
 }
 
 impl Field {
@@ -1050,20 +1016,8 @@ impl Field {
         let ne = nodes.len() - 1;
         let e = nodes.partition_point(|&x| x <= xi).clamp(1, ne) - 1;
         let (xa, xb) = (nodes[e], nodes[e + 1]);
-        let h = xb - xa;
-        let t = ((xi - xa) / h).clamp(0.0, 1.0);
-        let sh = shapes(t, h);
-        let (a, b) = (self.values[e], self.values[e + 1]);
-        let (bb, tb) = &self.bubbles[e];
-        let mut y = sh.n[0] * a[0] + sh.n[1] * a[1] + sh.n[2] * b[0] + sh.n[3] * b[1];
-        for (j, v) in bb.iter().enumerate() {
-            y += sh.n[4 + j] * v;
-        }
-        let mut p = sh.p[0] * a[2] + sh.p[1] * b[2];
-        for (j, v) in tb.iter().enumerate() {
-            p += sh.p[2 + j] * v;
-        }
-        (y, p)
+        let t = ((xi - xa) / (xb - xa)).clamp(0.0, 1.0);
+        self.elements[e].field(t, &self.locals[e])
     }
 }
 
@@ -1075,7 +1029,7 @@ fn check_rigid_mass(m: &Bordered, rigid: usize, names: &[&'static str]) -> Resul
             return Err(FemError::MasslessRigidMotion { motion: name });
         }
     }
-    if rigid == MAX_BORDER {
+    if rigid == 2 {
         let det = c[0][0] * c[1][1] - c[0][1] * c[1][0];
         if det.is_nan() || det <= 1e-12 * c[0][0] * c[1][1] {
             return Err(FemError::MasslessRigidMotion {
@@ -1084,55 +1038,4 @@ fn check_rigid_mass(m: &Bordered, rigid: usize, names: &[&'static str]) -> Resul
         }
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn gauss_rules_integrate_polynomials_exactly() {
-        for n in 1..=8 {
-            let rule = gauss(n);
-            for p in 0..2 * n {
-                let got: f64 = rule.iter().map(|(x, w)| w * x.powi(p as i32)).sum();
-                let want = 1.0 / (p as f64 + 1.0);
-                assert!(
-                    (got - want).abs() < 1e-15,
-                    "n = {n}, degree {p}: {got} vs {want}"
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn bubbles_vanish_at_the_nodes_and_have_legendre_derivatives() {
-        let h = 0.3;
-        for t in [0.0, 1.0] {
-            let s = shapes(t, h);
-            for j in 4..6 {
-                assert!(s.n[j].abs() < 1e-15);
-            }
-            for j in 2..5 {
-                assert!(s.p[j].abs() < 1e-15);
-            }
-        }
-        // Derivatives by central differences.
-        let (t, d) = (0.37, 1e-4);
-        let (a, b, c) = (shapes(t - d, h), shapes(t, h), shapes(t + d, h));
-        for j in 0..6 {
-            let fd = (a.n[j] - 2.0 * b.n[j] + c.n[j]) / (d * h).powi(2);
-            assert!(
-                (fd - b.n2[j]).abs() < 1e-5 * (1.0 + b.n2[j].abs()),
-                "bending {j}"
-            );
-        }
-        for j in 0..5 {
-            let fd = (c.p[j] - a.p[j]) / (2.0 * d * h);
-            assert!(
-                (fd - b.p1[j]).abs() < 1e-6 * (1.0 + b.p1[j].abs()),
-                "twist {j}"
-            );
-        }
-    }
 }

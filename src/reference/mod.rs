@@ -14,6 +14,7 @@
 
 pub mod banded;
 mod eigen;
+mod element;
 pub mod fem;
 mod mesh;
 
