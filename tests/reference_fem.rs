@@ -2,6 +2,8 @@
 //! boundary determinant; its rigid-body counts, scaling laws and order of convergence; and the
 //! Ritz solver against it on the transport wing.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 use std::f64::consts::PI;
 
@@ -597,4 +599,169 @@ fn ritz_against_the_reference_on_the_transport_wing() {
             println!();
         }
     }
+}
+
+/// A deterministic generator of valid, deliberately awkward wings: stations at random
+/// positions (steps, near-coincident ones), EI and GJ jumping by up to 1e4 from station to
+/// station, point masses on and off stations, stick models, fuselages, springs, sweep.
+fn random_wing(seed: u64) -> Model {
+    let mut state = seed.wrapping_mul(2_654_435_761).wrapping_add(12_345);
+    let mut next = || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..5 {
+        next();
+    }
+    let log = |lo: f64, hi: f64, u: f64| (lo.ln() + (hi / lo).ln() * u).exp();
+    let ns = 2 + (next() * 10.0) as usize;
+    let mut xs: Vec<f64> = (0..ns - 2).map(|_| next()).collect();
+    xs.push(0.0);
+    xs.push(1.0);
+    xs.sort_by(f64::total_cmp);
+    if ns > 3 && next() < 0.3 {
+        let k = 1 + (next() * (ns - 3) as f64) as usize;
+        xs[k + 1] = xs[k];
+    }
+    let stick = next() < 0.2;
+    let stations = xs
+        .iter()
+        .map(|&x| {
+            let m = if stick { 0.0 } else { log(0.01, 10.0, next()) };
+            let e = 2.0 * (next() - 0.5);
+            let k2 = log(0.01, 1.0, next());
+            Station {
+                x,
+                m,
+                me: m * e,
+                im: m * (e * e + k2),
+                ei: log(1.0, 1e4, next()),
+                gj: log(1.0, 1e4, next()),
+            }
+        })
+        .collect();
+    let np = if stick {
+        1 + (next() * 4.0) as usize
+    } else {
+        (next() * 3.0) as usize
+    };
+    let point_masses = (0..np)
+        .map(|i| {
+            let x = if next() < 0.3 {
+                xs[(next() * ns as f64) as usize % ns]
+            } else {
+                next()
+            };
+            let mass = log(0.01, 10.0, next());
+            let e = next() - 0.5;
+            PointMass {
+                name: format!("p{i}"),
+                x,
+                mass,
+                me: mass * e,
+                im: mass * (e * e + log(0.001, 1.0, next())),
+            }
+        })
+        .collect();
+    let fuselage = if next() < 0.7 {
+        let mass = log(0.1, 100.0, next());
+        let e = next() - 0.5;
+        wingmodes::model::Fuselage {
+            mass,
+            e,
+            pitch_inertia: mass * (e * e + log(0.01, 1.0, next())),
+            roll_inertia: log(0.01, 10.0, next()),
+        }
+    } else {
+        Default::default()
+    };
+    let suspension = if next() < 0.3 {
+        Suspension {
+            stiffness: log(0.1, 1e3, next()),
+            e: next() - 0.5,
+        }
+    } else {
+        Default::default()
+    };
+    Model {
+        name: format!("random {seed}"),
+        units: String::new(),
+        semispan: log(0.5, 50.0, next()),
+        sweep_deg: (next() - 0.5) * 100.0,
+        stations,
+        fuselage,
+        point_masses,
+        suspension,
+        analysis: Default::default(),
+    }
+}
+
+#[test]
+fn random_wings_agree_across_discretizations_and_bound_ritz_from_below() {
+    let mut solved = 0;
+    for seed in 0..24u64 {
+        let m = random_wing(seed);
+        if m.validate().is_err() {
+            continue;
+        }
+        for case in Case::ALL {
+            let a = match reference::solve(&m, case, Coupling::Coupled, 5) {
+                Ok(a) => a,
+                Err(FemError::MasslessRigidMotion { .. }) => continue,
+                Err(e) => panic!("seed {seed} {case}: {e}"),
+            };
+            solved += 1;
+            assert!(
+                a.omega.iter().chain(&a.uncertainty).all(|v| v.is_finite()),
+                "seed {seed} {case}"
+            );
+            // Another discretization (h⁶ elements, another mesh) within the two uncertainties.
+            let opt = Options {
+                order: Order::H6,
+                elements: Some(24),
+                min_levels: 4,
+                ..Options::default()
+            };
+            let b = reference::solve_with(&m, case, Coupling::Coupled, 5, &opt).unwrap();
+            assert_eq!(
+                (a.rigid, a.omega.len()),
+                (b.rigid, b.omega.len()),
+                "seed {seed}"
+            );
+            for i in 0..a.omega.len() {
+                let d = ((a.omega[i] - b.omega[i]) / b.omega[i]).abs();
+                let tol = 2.0 * (a.uncertainty[i] + b.uncertainty[i]) + 1e-10;
+                assert!(
+                    d <= tol,
+                    "seed {seed} {case} mode {}: {d:.2e} > {tol:.2e}",
+                    i + 1
+                );
+            }
+            // The Ritz solution is an upper bound of the exact frequencies.
+            let an = wingmodes::Analysis {
+                case,
+                coupling: Coupling::Coupled,
+                bending_modes: 16,
+                torsion_modes: 16,
+            };
+            if let Ok(s) = wingmodes::solve(&m, &an) {
+                let rigid = s.modes.iter().filter(|x| x.rigid).count();
+                if rigid != a.rigid {
+                    continue; // the Ritz solver's rigid count is still threshold-based
+                }
+                for (w, (f, u)) in elastic_rad(&s)
+                    .iter()
+                    .zip(a.omega.iter().zip(&a.uncertainty))
+                {
+                    assert!(
+                        *w >= f * (1.0 - u - 1e-9),
+                        "seed {seed} {case}: Ritz {w} below the reference {f} (±{u:.1e})"
+                    );
+                }
+            }
+        }
+    }
+    assert!(solved > 40, "{solved} solved");
 }

@@ -739,14 +739,3 @@ mod tests {
         }
     }
 }
-#[cfg(test)]
-impl Factor {
-    pub fn negative_rows(&self) -> Vec<(usize, f64)> {
-        self.blocks
-            .iter()
-            .filter(|b| b.1 == 1)
-            .map(|b| (b.0, 1.0 / self.pinv[b.2]))
-            .filter(|b| b.1 < 0.0)
-            .collect()
-    }
-}

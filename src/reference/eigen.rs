@@ -265,7 +265,9 @@ impl<'a> Sturm<'a> {
         let sys = self.sys;
         let n = sys.k.order();
         let mut vectors: Vec<Vec<f64>> = Vec::with_capacity(brackets.len());
-        let mid: Vec<f64> = brackets.iter().map(|b| (b.0 * b.1).sqrt()).collect();
+        // The shifts: the upper ends (a tight bracket's end, or a coarser mesh's eigenvalue,
+        // which bounds this one from above and lies close to it).
+        let mid: Vec<f64> = brackets.iter().map(|b| b.1).collect();
         let mut mx = vec![0.0; n];
         for (k, &sigma) in mid.iter().enumerate() {
             self.f.shifted(&sys.k, &sys.m, sigma);
@@ -317,7 +319,7 @@ impl<'a> Sturm<'a> {
             // the bracket by about ε λ_max (and a little more where pivot blocks were needed).
             let slack = (1e3 * f64::EPSILON * lmax).max(1e-7 * hi);
             if !(v.is_finite() && *v >= lo - slack && *v <= hi + slack) {
-                *v = mid[k];
+                *v = (lo * hi).sqrt();
                 fallback[k] = true;
             }
         }
@@ -326,6 +328,30 @@ impl<'a> Sturm<'a> {
             vectors,
             fallback,
         })
+    }
+
+    /// Whether `values` (ascending) are exactly the lowest elastic eigenvalues, one for one:
+    /// just below each run of values (closer than `tau`, relative) the count must be the run's
+    /// first index, just above it the run's last index plus one.
+    pub fn certify(&mut self, values: &[f64], tau: f64) -> Result<bool, FemError> {
+        let n = values.len();
+        let mut k0 = 0;
+        while k0 < n {
+            let mut k1 = k0;
+            while k1 + 1 < n && values[k1 + 1] * (1.0 - tau) <= values[k1] * (1.0 + tau) {
+                k1 += 1;
+            }
+            if !(values[k0] > 0.0 && values[k1].is_finite()) {
+                return Ok(false);
+            }
+            let lo = self.probe(values[k0] * (1.0 - tau))?;
+            let hi = self.probe(values[k1] * (1.0 + tau))?;
+            if lo.count != k0 || hi.count != k1 + 1 {
+                return Ok(false);
+            }
+            k0 = k1 + 1;
+        }
+        Ok(true)
     }
 
     /// The largest stiffness-to-mass ratio on the diagonal: a lower bound of the largest

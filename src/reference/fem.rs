@@ -243,13 +243,47 @@ fn mesh_solve(
     level: u32,
     order: Order,
     modes: usize,
-    seeds: &[f64],
+    coarser: &[MeshSolution],
 ) -> Result<MeshSolution, FemError> {
     let system = System::new(scaled, plan, level, order)?;
     let modes = scaled.finite_modes().map_or(modes, |n| n.min(modes));
     let mut st = Sturm::new(&system);
-    let brackets = st.lowest(modes, seeds)?;
-    let polished = st.polish(&brackets)?;
+    // With a coarser mesh, its eigenvalues bound these from above and are close: inverse
+    // iteration from them, then two counts per eigenvalue prove the index of each result.
+    // Otherwise (or when that proof fails) the full Sturm search.
+    let mut fast = None;
+    if let Some(prev) = coarser
+        .last()
+        .filter(|p| p.lambda.len() >= modes && modes > 0)
+    {
+        let before = coarser.len().checked_sub(2).map(|i| &coarser[i]);
+        let brackets: Vec<(f64, f64)> = (0..modes)
+            .map(|k| {
+                let l = prev.lambda[k];
+                let change = before
+                    .and_then(|b| b.lambda.get(k))
+                    .map_or(0.05, |&b| ((b - l) / l).abs());
+                (
+                    l * (1.0 - (4.0 * change).clamp(1e-6, 0.5)),
+                    l * (1.0 + 1e-9),
+                )
+            })
+            .collect();
+        let polished = st.polish(&brackets)?;
+        // Counts just outside each run of close values, far enough (1e-6) to be clear of the
+        // counts' rounding; closer eigenvalues are certified as a group.
+        if !polished.fallback.iter().any(|&f| f) && st.certify(&polished.values, 1e-6)? {
+            fast = Some((brackets, polished));
+        }
+    }
+    let (brackets, polished) = match fast {
+        Some(f) => f,
+        None => {
+            let brackets = st.lowest(modes, &seeds(coarser))?;
+            let polished = st.polish(&brackets)?;
+            (brackets, polished)
+        }
+    };
     let noise = f64::EPSILON * st.diagonal_ratio() / brackets.first().map_or(1.0, |b| b.0);
     let factorizations = st.evaluations;
     let lambda = polished.values;
@@ -337,9 +371,8 @@ pub fn solve_with(
     for level in 0..max_levels {
         // The previous mesh's eigenvalues bound these from above (nested spaces), and the
         // change from the one before predicts how far below they lie.
-        let seeds = seeds(&meshes);
         let want = meshes.last().map_or(modes, |m| m.lambda.len());
-        let sol = mesh_solve(&scaled, &plan, level, options.order, want, &seeds)?;
+        let sol = mesh_solve(&scaled, &plan, level, options.order, want, &meshes)?;
         if let Some(prev) = meshes.last() {
             let rise = prev
                 .lambda
@@ -347,10 +380,16 @@ pub fn solve_with(
                 .zip(&sol.lambda)
                 .map(|(a, b)| (b - a) / a)
                 .fold(0.0f64, f64::max);
-            if rise > 1e-12 || sol.lambda.len() < prev.lambda.len() {
-                noise = rise.max(1e-12);
+            // A mesh whose Rayleigh quotients failed their check has lost digits to rounding:
+            // the coarser meshes are the better answer.
+            let lost = sol.unpolished > 0 && meshes.len() >= 2;
+            if lost || rise > 1e-9 || sol.lambda.len() < prev.lambda.len() {
+                noise = noise.max(rise);
                 break;
             }
+            // A rise at the rounding level of the Rayleigh quotients: keep the mesh, and
+            // count the rise as noise.
+            noise = noise.max(rise);
         }
         meshes.push(sol);
         if meshes.len() >= 3 {

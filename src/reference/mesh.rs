@@ -387,12 +387,8 @@ impl Scaled {
         if distributed {
             return None;
         }
-        // A point mass at the root moves with the root coordinates, counted below.
-        let lumps: usize = self
-            .lumps
-            .iter()
-            .filter(|p| p.x > MERGE)
-            .map(|p| match (self.bending, self.torsion) {
+        let rank = |p: &Lump| -> usize {
+            match (self.bending, self.torsion) {
                 (true, true) => {
                     let det = p.my * p.mp - p.myp * p.myp;
                     if p.my > 0.0 && p.mp > 0.0 && det > 1e-12 * p.my * p.mp {
@@ -403,9 +399,27 @@ impl Scaled {
                 }
                 (true, false) => (p.my > 0.0) as usize,
                 _ => (p.mp > 0.0) as usize,
-            })
-            .sum();
-        Some((lumps + self.root.cols.len()).saturating_sub(self.root.rigid))
+            }
+        };
+        // A point mass at the root moves with the root coordinates, as the fuselage does.
+        let lumps: usize = self.lumps.iter().filter(|p| p.x > MERGE).map(rank).sum();
+        let f = self.fuselage;
+        let pitch_block =
+            if f[0] > 0.0 && f[2] > 0.0 && f[0] * f[2] - f[1] * f[1] > 1e-12 * f[0] * f[2] {
+                2
+            } else {
+                (f[0] > 0.0 || f[2] > 0.0) as usize
+            };
+        let at_root = pitch_block
+            + (f[3] > 0.0) as usize
+            + self
+                .lumps
+                .iter()
+                .filter(|p| p.x <= MERGE)
+                .map(rank)
+                .sum::<usize>();
+        let root = at_root.min(self.root.cols.len());
+        Some((lumps + root).saturating_sub(self.root.rigid))
     }
 
     /// Scaled properties at ξ within station interval `st`.
@@ -420,8 +434,6 @@ impl Scaled {
 /// Breakpoints and the base intervals between them.
 #[derive(Debug, Clone)]
 pub struct Plan {
-    /// Breakpoints, 0 first and 1 last.
-    pub breaks: Vec<f64>,
     /// Station interval of each base interval.
     pub station: Vec<usize>,
     /// Point masses (indices into `Scaled::lumps`) at each breakpoint.
@@ -477,8 +489,7 @@ impl Plan {
                 let mid = 0.5 * (w[0] + w[1]);
                 // The station interval of positive length that contains the midpoint.
                 (0..xs.len() - 1)
-                    .filter(|&i| xs[i + 1] > xs[i] && xs[i] <= mid && mid <= xs[i + 1])
-                    .next_back()
+                    .rfind(|&i| xs[i + 1] > xs[i] && xs[i] <= mid && mid <= xs[i + 1])
                     .or_else(|| (0..xs.len() - 1).rfind(|&i| xs[i + 1] > xs[i] && xs[i] <= mid))
                     .unwrap_or(0)
             })
@@ -506,7 +517,6 @@ impl Plan {
             })
             .collect();
         Plan {
-            breaks,
             station,
             lumps_at,
             base,

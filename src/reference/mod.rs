@@ -12,6 +12,9 @@
 //! Errors are the typed [`FemError`]; no input that passes [`crate::Model::validate`] makes
 //! it panic or return a number that is not finite.
 
+// Dense and banded linear algebra reads best with index loops over several arrays at once.
+#![allow(clippy::needless_range_loop)]
+
 pub mod banded;
 mod eigen;
 mod element;
