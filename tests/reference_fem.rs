@@ -765,3 +765,126 @@ fn random_wings_agree_across_discretizations_and_bound_ritz_from_below() {
     }
     assert!(solved > 40, "{solved} solved");
 }
+
+#[test]
+fn stick_model_with_tapered_and_stepped_stiffness_is_exact() {
+    // Massless wing, EI and GJ linear between stations with a step at ξ = 0.5, three masses.
+    // Cantilever flexibilities: F_ij = ∫₀^min (x_i − s)(x_j − s)/EI ds in bending and
+    // ∫₀^min ds/GJ in torsion, integrated here by a fine composite Gauss rule per interval.
+    let l = 2.0;
+    let st = |x: f64, ei: f64, gj: f64| Station {
+        x,
+        m: 0.0,
+        me: 0.0,
+        im: 0.0,
+        ei,
+        gj,
+    };
+    let stations = vec![
+        st(0.0, 9.0, 5.0),
+        st(0.5, 4.0, 2.0),
+        st(0.5, 1.5, 1.2),
+        st(1.0, 0.3, 0.4),
+    ];
+    let masses = [
+        (0.3, 2.0, 0.0, 0.3),
+        (0.7, 1.0, 0.0, 0.2),
+        (1.0, 0.5, 0.0, 0.1),
+    ];
+    let mut model = uniform(l, 0.0, 0.0, 0.0, 1.0, 1.0);
+    model.stations = stations.clone();
+    model.point_masses = masses
+        .iter()
+        .map(|&(x, mass, me, im)| PointMass {
+            name: String::new(),
+            x,
+            mass,
+            me,
+            im,
+        })
+        .collect();
+    model.validate().unwrap();
+    let prop = |x: f64, f: &dyn Fn(&Station) -> f64| -> f64 {
+        // Station interval containing x (inboard side of the step at 0.5 for x < 0.5).
+        let (a, b) = if x < 0.5 {
+            (&stations[0], &stations[1])
+        } else {
+            (&stations[2], &stations[3])
+        };
+        let t = (x - a.x) / (b.x - a.x);
+        f(a) + (f(b) - f(a)) * t
+    };
+    let integrate = |upto: f64, g: &dyn Fn(f64) -> f64| -> f64 {
+        // Gauss–Legendre, 5 points, on 400 pieces of each side of the step (in ξ).
+        let nodes = [
+            (-0.906_179_845_938_664, 0.236_926_885_056_189_1),
+            (-0.538_469_310_105_683, 0.478_628_670_499_366_5),
+            (0.0, 0.568_888_888_888_888_9),
+            (0.538_469_310_105_683, 0.478_628_670_499_366_5),
+            (0.906_179_845_938_664, 0.236_926_885_056_189_1),
+        ];
+        let mut sum = 0.0;
+        for (lo, hi) in [(0.0, upto.min(0.5)), (0.5, upto.max(0.5))] {
+            let n = 400;
+            let h = (hi - lo) / n as f64;
+            for k in 0..n {
+                let c = lo + (k as f64 + 0.5) * h;
+                for (u, w) in nodes {
+                    sum += 0.5 * h * w * g(c + 0.5 * h * u);
+                }
+            }
+        }
+        sum
+    };
+    let n = masses.len();
+    let mut f = DMatrix::zeros(2 * n, 2 * n);
+    let mut mm = DMatrix::zeros(2 * n, 2 * n);
+    for i in 0..n {
+        for j in 0..n {
+            let (xi, xj) = (masses[i].0, masses[j].0);
+            let upto = xi.min(xj);
+            // In ξ: x = L ξ, ds = L dξ.
+            f[(i, j)] = integrate(upto, &|s| {
+                l * l * (xi - s) * (xj - s) * l / prop(s, &|p| p.ei)
+            });
+            f[(n + i, n + j)] = integrate(upto, &|s| l / prop(s, &|p| p.gj));
+        }
+        let (_, mass, me, im) = masses[i];
+        mm[(i, i)] = mass;
+        mm[(i, n + i)] = me;
+        mm[(n + i, i)] = me;
+        mm[(n + i, n + i)] = im;
+    }
+    let c = Cholesky::new(mm).unwrap().l();
+    let s = c.transpose() * f * &c;
+    let mut want: Vec<f64> = SymmetricEigen::new(s)
+        .eigenvalues
+        .iter()
+        .map(|mu| 1.0 / mu.sqrt())
+        .collect();
+    want.sort_by(f64::total_cmp);
+    let r = fe(&model, Case::Cantilever, Coupling::Coupled, 10);
+    assert_eq!(r.omega.len(), 6);
+    assert_fe(&r, &want, 1e-10, "tapered, stepped stick model");
+    // Every mesh gives the same answer: the element space holds the static solutions.
+    for level in 0..3 {
+        let s = reference::solve_mesh(
+            &model,
+            Case::Cantilever,
+            Coupling::Coupled,
+            6,
+            MeshSpec {
+                elements: 1,
+                level,
+                order: Order::H4,
+            },
+        )
+        .unwrap();
+        assert_row(
+            &s.omega,
+            &want,
+            1e-10,
+            &format!("one element per interval, level {level}"),
+        );
+    }
+}

@@ -8,13 +8,22 @@
 //! the same energies, discretized by elements instead of global functions:
 //!
 //! * the mesh has a node at every station and every point mass (coincident ones merged), and
-//!   each interval between them is split into equal elements;
-//! * bending: cubic Hermite elements (deflection and slope at the nodes, so the slope is
-//!   continuous and the shear may jump at a node); twist: quadratic Lagrange elements (twist
-//!   at the nodes and midpoints, continuous but free to kink at a point mass's node, where
-//!   its inertia torque makes the torque jump);
-//! * consistent mass and stiffness with the `me` coupling, integrated exactly for properties
-//!   that vary linearly along an element (a four-point Gauss rule);
+//!   each interval between them is split into equal elements, about `4 (modes/2 + 2)` over
+//!   the span on the coarsest mesh;
+//! * bending: Hermite elements (deflection and slope at the nodes, so the slope is
+//!   continuous and the shear may jump at a node) whose bending moment `EI y''` is a
+//!   polynomial: linear (the cubic Hermite element when EI is constant), quadratic or cubic
+//!   with one or two interior bubbles; twist: elements with the twist at the nodes
+//!   (continuous, free to kink at a point mass's node, where its inertia torque makes the
+//!   torque jump) whose torque `GJ φ'` is a polynomial of degree 1 to 3 (one to three
+//!   bubbles; with constant GJ the quadratic, cubic or quartic Lagrange element). See
+//!   [`Order`]: the default is the cubic-moment pair, with eigenvalue errors of order h⁸;
+//! * since the moment and the torque, not the curvature and the twist rate, are the
+//!   polynomials, a stretch without mass is represented exactly however EI and GJ vary along
+//!   it (lumped stick models are exact on any mesh), and a steep stiffness costs no extra
+//!   elements;
+//! * consistent mass and stiffness with the `me` coupling, integrated by Gauss rules graded
+//!   toward the soft end of each element (accurate to rounding for any stiffness ratio);
 //! * point masses at their nodes, the fuselage on the root motion;
 //! * the root conditions as a change of variables on the root only: the root moves by the
 //!   free combinations of heave `y(0)`, slope `y'(0)` and twist `φ(0)` the case allows
@@ -33,17 +42,28 @@
 //! only: symmetric 1 (unswept), otherwise 0; a spring that acts holds one. Each must carry
 //! mass, or the model is refused.
 //!
+//! # Eigenvalues
+//!
+//! By Sturm counts (see `eigen`): bisection and regula falsi on the inertia of `K − σM`,
+//! then a Rayleigh quotient whose strain energy is computed from the element strains. On a
+//! refined mesh the coarser mesh's eigenvalues (upper bounds, nested spaces) start inverse
+//! iteration directly, and two counts per eigenvalue certify that each result is the one of
+//! its index (the full search runs when they do not).
+//!
 //! # Convergence
 //!
-//! Both element types converge at the same rate: eigenvalue errors of order h⁴ (cubic
-//! Hermite in bending, quadratic Lagrange in torsion). The reference solves three or more
-//! nested meshes (each interval's element count doubled from one to the next), extrapolates
-//! each eigenvalue with Richardson's rule for h⁴ from every pair of successive meshes, and
-//! reports the finest extrapolation. Its uncertainty is the change between the last two
-//! extrapolations (which would be the error of the coarser one if the next term of the error
-//! were negligible; the reported finer one is better by about 2⁶ when that term goes as h⁶),
-//! plus a floor for rounding. Meshes are added until the uncertainty is below the target or
-//! the mesh limit is reached.
+//! The reference solves three or more nested meshes (each element halved from one to the
+//! next) and extrapolates each eigenvalue with Richardson's rule for the order of the
+//! elements, `λ ≈ λ_h + (λ_h − λ_2h)/(2^p − 1)`, from the last two pairs. When the ratio of
+//! successive changes is that of the order (within a factor 2), the reported value is the
+//! finer extrapolation and its uncertainty the difference between the two extrapolations
+//! (about 2^p times the error of the finer one when the next term of the error is smaller by
+//! a power of h). Before that regime the value is the finest mesh's minus the geometric tail
+//! with the observed ratio, and the uncertainty twice that tail; without monotone
+//! convergence, the last two changes. A floor for rounding is added (1e-12, and the noise of
+//! a mesh discarded for losing digits: a refined mesh whose eigenvalues rise above the
+//! coarser one's, which nested spaces forbid, or whose Rayleigh quotients fail their check).
+//! Meshes are added until every uncertainty is below the target (1e-10) or the limit (6).
 
 use std::f64::consts::PI;
 

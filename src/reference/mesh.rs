@@ -17,9 +17,8 @@
 //!
 //! # Degrees of freedom
 //!
-//! Bending: cubic Hermite elements, `ŷ` and `ŷ'` at each node. Twist: quadratic Lagrange
-//! elements, `φ` at each node and at each element midpoint (only C⁰, so the twist may kink
-//! where a point mass's inertia torque acts). The root node carries no nodal unknowns: its
+//! Per node `ŷ` and `ŷ'` (bending) and `φ` (twist); per element the bubbles of its moment
+//! and torque polynomials (see `element`). The root node carries no nodal unknowns: its
 //! motion is a combination of the free root coordinates allowed by the case, and every other
 //! node's unknowns are measured from the rigid motion those coordinates define
 //! (`ŷ − ŷ0 − s0 ξ`, `ŷ' − s0`, `φ − φ0`). A rigid motion strains nothing, so the stiffness
@@ -27,10 +26,11 @@
 //! suspension spring's; the mass couples them to every node, which the banded solver carries
 //! as a border.
 //!
-//! An element much shorter than its neighbours (two breakpoints close together) would be a
-//! stiff link whose huge entries cancel in the factorization. Its far node is therefore
-//! measured from the rigid extrapolation of its near node, so that its stiffness acts on its
-//! own unknowns only and nothing cancels.
+//! A run of base intervals much shorter than the elements around it (breakpoints close
+//! together) would make stiff links whose large entries cancel in the factorization. The
+//! nodes of such a run are measured from the rigid extrapolation of an anchor node at its
+//! start, whose own unknowns join the border: the stiffness of the short elements then acts
+//! on their small relative unknowns only, and nothing cancels.
 
 use super::FemError;
 use super::banded::{Bordered, MAX_BORDER};
@@ -527,20 +527,20 @@ impl Plan {
 /// Polynomial degrees of the elements, named by the order of their eigenvalue error in the
 /// element length h.
 ///
-/// Bending is always the cubic Hermite element (deflection and slope at the nodes), enriched
-/// for the higher orders by interior bubbles (zero with their slope at both nodes) whose
-/// curvatures are Legendre polynomials; twist is the linear element enriched by bubbles whose
-/// derivatives are Legendre polynomials (with one bubble it is the quadratic Lagrange
-/// element). A polynomial of degree p approximates a fourth-order (bending) problem's
-/// eigenvalues to O(h^(2(p−1))) and a second-order (twist) one's to O(h^(2p)), so the pairs
-/// are matched: cubic/quadratic h⁴, quartic/cubic h⁶, quintic/quartic h⁸.
+/// Bending elements carry deflection and slope at both nodes and a bending moment `EI y''`
+/// that is a polynomial of degree 1, 2 or 3 (no, one or two interior bubbles); twist elements
+/// carry the twist at both nodes and a torque `GJ φ'` of degree 1, 2 or 3 (one, two or three
+/// bubbles: with the torque of degree d the twist of a uniform element has degree d + 1).
+/// With constant stiffness these are the polynomial elements of degree p = 3, 4, 5 in
+/// bending and 2, 3, 4 in twist, whose eigenvalue errors go as h^(2(p−1)) and h^(2p): the
+/// pairs are matched, h⁴, h⁶ and h⁸.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Order {
-    /// Cubic Hermite bending, quadratic twist.
+    /// Linear moment (cubic Hermite bending), linear torque (quadratic twist).
     H4,
-    /// Quartic bending, cubic twist.
+    /// Quadratic moment, quadratic torque.
     H6,
-    /// Quintic bending, quartic twist.
+    /// Cubic moment, cubic torque.
     #[default]
     H8,
 }
