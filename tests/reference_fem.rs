@@ -888,3 +888,74 @@ fn stick_model_with_tapered_and_stepped_stiffness_is_exact() {
         );
     }
 }
+
+#[test]
+fn a_double_eigenvalue_is_found_twice() {
+    // Uniform cantilever, no mass coupling: the first bending and the first torsion
+    // frequency made equal, β₁² √(EI/(m L⁴)) = (π/2) √(GJ/(Im L²)).
+    let (l, m, im, ei) = (1.0f64, 1.0, 1.0, 1.0);
+    let w = cantilever_beta(1).powi(2) * (ei / (m * l.powi(4))).sqrt();
+    let gj = (2.0 * w / PI).powi(2) * im * l * l;
+    let model = uniform(l, m, 0.0, im, ei, gj);
+    let r = fe(&model, Case::Cantilever, Coupling::Coupled, 3);
+    assert_fe(&r, &[w, w], 1e-10, "double eigenvalue");
+    let n = 400;
+    let grid: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64).collect();
+    let (a, b) = (r.shape(0, &grid).unwrap(), r.shape(1, &grid).unwrap());
+    // Two shapes of unit modal mass and M-orthogonal: ∫(m y y' + Im φ φ') dx by trapezoids.
+    let form = |p: &wingmodes::reference::ModeShape, q: &wingmodes::reference::ModeShape| {
+        (0..=n)
+            .map(|i| {
+                let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+                w * (m * p.y[i] * q.y[i] + im * p.phi[i] * q.phi[i])
+            })
+            .sum::<f64>()
+            * l
+            / n as f64
+    };
+    assert!(
+        (form(&a, &a) - 1.0).abs() < 1e-4,
+        "modal mass {}",
+        form(&a, &a)
+    );
+    assert!(
+        (form(&b, &b) - 1.0).abs() < 1e-4,
+        "modal mass {}",
+        form(&b, &b)
+    );
+    assert!(
+        form(&a, &b).abs() < 1e-4,
+        "not M-orthogonal: {}",
+        form(&a, &b)
+    );
+}
+
+#[test]
+fn mode_shapes_agree_with_the_ritz_solution() {
+    // The paper's airplane: the Ritz solution at 24 terms is converged to about 1e-6, and the
+    // shapes of both methods must be the same modes (MAC near 1 in the mass-weighted sense).
+    let a = paper_airplane(45.0);
+    let n = 200;
+    let grid: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64).collect();
+    let (m, im) = (a.stations[0].m, a.stations[0].im);
+    for case in Case::ALL {
+        let r = fe(&a, case, Coupling::Coupled, 5);
+        let s = run(&a, case, Coupling::Coupled, 24, 24);
+        let elastic: Vec<usize> = (0..s.modes.len()).filter(|&i| !s.modes[i].rigid).collect();
+        for k in 0..5 {
+            let f = r.shape(k, &grid).unwrap();
+            let z = s.shape(elastic[k], n + 1);
+            let form = |y1: &[f64], p1: &[f64], y2: &[f64], p2: &[f64]| {
+                (0..=n)
+                    .map(|i| {
+                        let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+                        w * (m * y1[i] * y2[i] + im * p1[i] * p2[i])
+                    })
+                    .sum::<f64>()
+            };
+            let mac = form(&f.y, &f.phi, &z.y, &z.phi).powi(2)
+                / (form(&f.y, &f.phi, &f.y, &f.phi) * form(&z.y, &z.phi, &z.y, &z.phi));
+            assert!(mac > 0.9999, "{case} mode {}: MAC {mac}", k + 1);
+        }
+    }
+}
