@@ -959,3 +959,46 @@ fn mode_shapes_agree_with_the_ritz_solution() {
         }
     }
 }
+
+#[test]
+fn a_stiffness_step_of_1e8_keeps_every_digit() {
+    // The stepped cantilever: EI 1 inboard, 1e8 outboard. The stiff half is measured
+    // from an anchor, so the soft half's small effective stiffness is not lost in rounding:
+    // two different discretizations agree to their (small) uncertainties.
+    let st = |x, ei| Station {
+        x,
+        m: 1.0,
+        me: 0.0,
+        im: 1.0,
+        ei,
+        gj: 1.0,
+    };
+    let mut c = model("uniform_cantilever.yaml");
+    c.stations = vec![st(0.0, 1.0), st(0.5, 1.0), st(0.5, 1e8), st(1.0, 1e8)];
+    c.validate().unwrap();
+    let a = fe(&c, Case::Cantilever, Coupling::Bending, 5);
+    let opt = Options {
+        order: Order::H4,
+        elements: Some(30),
+        ..Options::default()
+    };
+    let b = reference::solve_with(&c, Case::Cantilever, Coupling::Bending, 5, &opt).unwrap();
+    for i in 0..5 {
+        assert!(
+            a.uncertainty[i] < 1e-10,
+            "mode {}: {:.1e}",
+            i + 1,
+            a.uncertainty[i]
+        );
+        let d = ((a.omega[i] - b.omega[i]) / a.omega[i]).abs();
+        assert!(
+            d < a.uncertainty[i] + b.uncertainty[i] + 1e-12,
+            "mode {}: {d:.1e}",
+            i + 1
+        );
+    }
+    let s = run(&c, Case::Cantilever, Coupling::Bending, 24, 1);
+    for (w, f) in elastic_rad(&s).iter().zip(&a.omega) {
+        assert!(*w >= f * (1.0 - 1e-10), "Ritz {w} below the reference {f}");
+    }
+}

@@ -382,8 +382,15 @@ pub fn solve_with(
         .unwrap_or_else(|| default_elements(modes))
         .max(1);
     let plan = Plan::new(&scaled, elements);
-    let min_levels = options.min_levels.max(3);
-    let max_levels = options.max_levels.clamp(min_levels, 12);
+    // A stick model (no distributed inertia) is exact on any mesh, the element space holding
+    // the static solutions between the masses: two meshes only check the rounding.
+    let stick = scaled.finite_modes().is_some();
+    let (min_levels, max_levels) = if stick {
+        (2, 2)
+    } else {
+        let min = options.min_levels.max(3);
+        (min, options.max_levels.clamp(min, 12))
+    };
     let mut meshes: Vec<MeshSolution> = Vec::new();
     // Rounding noise seen on a mesh that was too fine to trust (its eigenvalues rose above
     // the coarser mesh's, which nested spaces forbid): a floor for the ones before it.
@@ -421,13 +428,27 @@ pub fn solve_with(
                 break;
             }
         }
+        if stick && meshes.len() as u32 >= max_levels {
+            break;
+        }
     }
-    if meshes.len() < 2 {
+    if meshes.len() < 2 && !stick {
         return Err(FemError::Numerical {
             what: "the meshes lost digits before two of them could be compared",
         });
     }
-    let (lambda, mut rel) = extrapolate(&meshes, options.order.exponent());
+    let (lambda, mut rel) = if meshes.len() == 1 {
+        // A stick model whose refined mesh lost digits: the coarse one, good to the change.
+        let c = &meshes[0];
+        let unc = c
+            .rounding
+            .iter()
+            .map(|r| 0.5 * r + c.floor + ROUNDING)
+            .collect();
+        (c.lambda.clone(), unc)
+    } else {
+        extrapolate(&meshes, options.order.exponent())
+    };
     for u in &mut rel {
         // A mesh 2× coarser in each direction has about 1/16 of the noise, but be generous.
         *u += noise;

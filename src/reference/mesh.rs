@@ -438,14 +438,18 @@ pub struct Plan {
     pub station: Vec<usize>,
     /// Point masses (indices into `Scaled::lumps`) at each breakpoint.
     pub lumps_at: Vec<Vec<usize>>,
-    /// Nodes of each base interval on the coarsest mesh (both ends included), and whether it
-    /// is a single short element, never refined.
+    /// Nodes of each base interval on the coarsest mesh (both ends included), and whether its
+    /// nodes are measured from an anchor (a short interval, or one much stiffer than the rest).
     pub base: Vec<(Vec<f64>, bool)>,
 }
 
-/// A base interval shorter than this fraction of the target element length is one element
-/// whose far node is measured from its near node (see the module docs), never refined.
+/// A base interval shorter than this fraction of the target element length is anchored (see
+/// the module docs).
 const SHORT: f64 = 0.25;
+/// So is one whose elements are stiffer than this many times the softest elements of the wing
+/// (bending `EI/h³`, twist `GJ/h`): in absolute unknowns their large entries would cancel
+/// against the small effective stiffness of the soft part.
+const STIFF: f64 = 1e3;
 
 impl Plan {
     /// `elements`: the target number of elements over the span (for the wave resolution) on
@@ -495,7 +499,7 @@ impl Plan {
             })
             .collect();
         let h = 1.0 / elements.max(1) as f64;
-        let base = breaks
+        let mut base: Vec<(Vec<f64>, bool)> = breaks
             .windows(2)
             .map(|w| {
                 let len = w[1] - w[0];
@@ -516,6 +520,34 @@ impl Plan {
                 }
             })
             .collect();
+        // Element stiffness scales: the largest in each interval, and the softest anywhere.
+        let scales: Vec<(f64, f64)> = base
+            .iter()
+            .enumerate()
+            .map(|(i, (nodes, _))| {
+                let he = (nodes[1] - nodes[0]).max(f64::MIN_POSITIVE);
+                let (a, b) = (nodes[0], nodes[nodes.len() - 1]);
+                let (ca, cb) = (s.coef(station[i], a), s.coef(station[i], b));
+                (ca.ei.max(cb.ei) / he.powi(3), ca.gj.max(cb.gj) / he)
+            })
+            .collect();
+        let soft = base
+            .iter()
+            .enumerate()
+            .map(|(i, (nodes, _))| {
+                let he = nodes[1] - nodes[0];
+                let (a, b) = (nodes[0], nodes[nodes.len() - 1]);
+                let (ca, cb) = (s.coef(station[i], a), s.coef(station[i], b));
+                (ca.ei.min(cb.ei) / he.powi(3), ca.gj.min(cb.gj) / he)
+            })
+            .fold((f64::INFINITY, f64::INFINITY), |m, v| {
+                (m.0.min(v.0), m.1.min(v.1))
+            });
+        for (b, sc) in base.iter_mut().zip(&scales) {
+            if (s.bending && sc.0 > STIFF * soft.0) || (s.torsion && sc.1 > STIFF * soft.1) {
+                b.1 = true;
+            }
+        }
         Plan {
             station,
             lumps_at,
