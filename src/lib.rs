@@ -58,6 +58,7 @@
 //! | [`shapes`] | mode shapes and nodes |
 //! | [`solver`] | one call from a model to its modes |
 //! | [`exact`] | closed-form references (uniform beams, appendix C, mass-coupled cantilever) |
+//! | [`reference`] | the finite-element reference for any wing (Richardson-extrapolated) |
 //! | [`convergence`] | frequencies as terms are added |
 //! | [`flutter`] | strip-theory flutter (p-k, k-method) and divergence on the modes |
 //! | [`units`] | rad/s ↔ Hz, in one place |
@@ -75,6 +76,7 @@ pub mod exact;
 pub mod flutter;
 pub mod model;
 pub mod quadrature;
+pub mod reference;
 pub mod report;
 pub mod roots;
 pub mod shapes;

@@ -23,6 +23,7 @@ mod model_patch;
 mod model_save;
 mod readme;
 mod reference_cases;
+mod reference_fem;
 mod tui_pty;
 mod tui_recovery;
 mod tui_saving;

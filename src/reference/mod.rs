@@ -1,0 +1,29 @@
+//! An independent reference for any wing: a finite-element model of the same beam.
+//!
+//! The Ritz solver expands the wing in a few smooth global functions; this module discretizes
+//! the same energies with local elements instead, so the two share nothing but the model and
+//! can check each other on wings that have no closed-form solution (tapered wings, engines,
+//! steps, lumped stick models).
+//!
+//! * [`fem`]: the mesh, the element matrices, the root conditions and the refinement with
+//!   Richardson extrapolation; [`fem::solve`] is the entry point.
+//! * [`banded`]: banded symmetric LDLᵀ with a small dense border, for the Sturm counts.
+//!
+//! Errors are the typed [`FemError`] (in [`crate::error`]); no input that passes
+//! [`crate::Model::validate`] makes it panic or return a number that is not finite.
+
+// Dense and banded linear algebra reads best with index loops over several arrays at once.
+#![allow(clippy::needless_range_loop)]
+
+pub mod banded;
+mod eigen;
+mod element;
+pub mod fem;
+mod mesh;
+
+pub use fem::{
+    LevelSummary, MeshSolution, MeshSpec, ModeShape, Options, Reference, solve, solve_mesh,
+    solve_with,
+};
+
+pub use crate::error::FemError;
