@@ -4,7 +4,9 @@
 //! gained.
 
 use crate::error::SolveError;
+use crate::estimate;
 use crate::model::Model;
+use crate::reference::Reference;
 use crate::solver::{Analysis, Solver};
 
 /// Largest number of terms a study may use.
@@ -38,11 +40,14 @@ impl Vary {
     }
 }
 
-/// One row: the elastic frequencies (rad/s) with `terms` functions in the varied field(s).
+/// One row: the elastic frequencies (rad/s) with `terms` functions in the varied field(s),
+/// and, in a study against a reference, the estimate of each one's relative error
+/// (`docs/method.md` §"Error estimate").
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
     pub terms: usize,
     pub omega: Vec<f64>,
+    pub estimate: Vec<Option<f64>>,
 }
 
 impl Row {
@@ -84,14 +89,39 @@ pub fn study_varying(
     terms: &[usize],
     modes: usize,
 ) -> Result<Vec<Row>, SolveError> {
+    study_against(model, base, vary, terms, modes, None)
+}
+
+/// [`study_varying`], each row's frequencies with their error estimates against `reference`
+/// (the converged finite-element reference of the same case and coupling).
+pub fn study_against(
+    model: &Model,
+    base: &Analysis,
+    vary: Vary,
+    terms: &[usize],
+    modes: usize,
+    reference: Option<&Reference>,
+) -> Result<Vec<Row>, SolveError> {
     let mut solver = Solver::new();
     terms
         .iter()
         .map(|&t| {
             let s = solver.solve(model, &vary.analysis(base, t))?;
+            let elastic: Vec<usize> = (0..s.modes().len())
+                .filter(|&i| !s.modes()[i].rigid)
+                .take(modes)
+                .collect();
+            let estimate = match reference {
+                Some(r) => {
+                    let e = estimate::against(model, &s, r, modes);
+                    elastic.iter().map(|&i| e.error(i)).collect()
+                }
+                None => vec![None; elastic.len()],
+            };
             Ok(Row {
                 terms: t,
-                omega: s.elastic().take(modes).map(|m| m.omega).collect(),
+                omega: elastic.iter().map(|&i| s.modes()[i].omega).collect(),
+                estimate,
             })
         })
         .collect()

@@ -438,7 +438,7 @@ pub enum NoExact {
     NotUniform { station: usize },
     #[error("the wing carries point masses")]
     PointMasses,
-    #[error("the airplane hangs on a suspension spring")]
+    #[error("the airplane hangs on a suspension spring (it acts in the symmetric case)")]
     Spring,
     #[error("the wing has no distributed mass")]
     NoDistributedMass,

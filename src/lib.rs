@@ -59,6 +59,7 @@
 //! | [`solver`] | one call from a model to its modes |
 //! | [`exact`] | closed-form references (uniform beams, appendix C, mass-coupled cantilever) |
 //! | [`reference`] | the finite-element reference for any wing (Richardson-extrapolated) |
+//! | [`estimate`] | error estimates of the Ritz frequencies against that reference |
 //! | [`convergence`] | frequencies as terms are added |
 //! | [`flutter`] | strip-theory flutter (p-k, k-method) and divergence on the modes |
 //! | [`units`] | rad/s ↔ Hz, in one place |
@@ -72,6 +73,7 @@ pub mod convergence;
 pub mod determinant;
 pub mod eigen;
 pub mod error;
+pub mod estimate;
 pub mod exact;
 pub mod flutter;
 pub mod model;

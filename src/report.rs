@@ -5,6 +5,7 @@
 use std::fmt;
 
 use crate::determinant::{SignedLog, SweepNote};
+use crate::estimate::EstimateNote;
 use crate::exact::Unpaired;
 use crate::solver::Warning;
 use crate::units::hz;
@@ -63,6 +64,35 @@ impl fmt::Display for Warning {
             Warning::SpringNotMoved { coupling } => write!(
                 f,
                 "the suspension spring sits on the elastic axis (e = 0), so the {coupling}-only analysis, which has no heave, does not move it: it is not used"
+            ),
+        }
+    }
+}
+
+impl fmt::Display for EstimateNote {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EstimateNote::RigidCountsDiffer { ritz, reference } => write!(
+                f,
+                "the Ritz solution has {ritz} rigid modes and the finite-element reference {reference}: nothing is paired, no error estimate"
+            ),
+            EstimateNote::ShapesDisagree { modes } => {
+                let list: Vec<String> = modes.iter().map(|m| m.to_string()).collect();
+                write!(
+                    f,
+                    "mode{} {}: the shape disagrees with the reference mode at the same position (MAC < {}); the estimate covers the neighbouring reference modes",
+                    if modes.len() == 1 { "" } else { "s" },
+                    list.join(", "),
+                    crate::estimate::MAC_THRESHOLD
+                )
+            }
+            EstimateNote::FewerReferenceModes { reference, ritz } => write!(
+                f,
+                "the finite-element reference has {reference} finite modes, the Ritz solution {ritz}: the modes above {reference} have no counterpart and no estimate"
+            ),
+            EstimateNote::AboveReference { computed } => write!(
+                f,
+                "the reference was computed for the first {computed} elastic modes; the estimates above are bounds from the highest of them"
             ),
         }
     }

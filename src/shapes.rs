@@ -75,6 +75,22 @@ pub fn mode_shape(basis: &Basis, layout: Layout, q: &DVector<f64>, points: usize
     s
 }
 
+/// The shape at the stations `xs` (any ξ in 0..1, in any order).
+pub fn shape_at(basis: &Basis, layout: Layout, q: &DVector<f64>, xs: &[f64]) -> Shape {
+    let mut eval = Evaluator::new(basis, layout);
+    let (mut y, mut phi) = (Vec::with_capacity(xs.len()), Vec::with_capacity(xs.len()));
+    for &xi in xs {
+        let (a, b) = eval.at(q, xi);
+        y.push(a);
+        phi.push(b);
+    }
+    Shape {
+        x: xs.to_vec(),
+        y,
+        phi,
+    }
+}
+
 /// The tip values of every deflection and twist function, `(Y(1), Ψ(1))`: computed once per
 /// basis, they give each mode's tip deflection and twist as dot products.
 pub fn tip_rows(basis: &Basis, layout: Layout) -> (DVector<f64>, DVector<f64>) {

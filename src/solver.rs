@@ -235,6 +235,11 @@ impl Solution {
         shapes::mode_shape(&self.basis, self.layout(), &self.modes[i].q, points)
     }
 
+    /// The shape of mode `i` (0-based) at the stations `xs`.
+    pub fn shape_at(&self, i: usize, xs: &[f64]) -> Shape {
+        shapes::shape_at(&self.basis, self.layout(), &self.modes[i].q, xs)
+    }
+
     /// Infinite roots dropped because the mass matrix was singular.
     pub fn infinite_roots(&self) -> usize {
         self.pencil.infinite()

@@ -1,11 +1,13 @@
 //! `wingmodes converge`: the first elastic frequencies as terms are added, with the change from
-//! the previous row, and the exact values when the model has them. By default N = M grows
-//! together; `--bending-modes N` holds N and steps M, `--torsion-modes M` holds M and steps N.
+//! the previous row, each with its error estimate against the converged finite-element
+//! reference, and the exact values when the model has them. By default N = M grows together;
+//! `--bending-modes N` holds N and steps M, `--torsion-modes M` holds M and steps N.
 
 use std::fmt::Write;
 
 use serde_json::json;
-use wingmodes::convergence::{MAX_TERMS, Row, Vary, study_varying, term_counts};
+use wingmodes::convergence::{MAX_TERMS, Row, Vary, study_against, term_counts};
+use wingmodes::estimate;
 use wingmodes::exact::UniformWing;
 use wingmodes::units::hz;
 
@@ -51,8 +53,18 @@ pub fn run(args: &ConvergeArgs) -> Result<(), Failure> {
     let vary = vary_of(args)?;
     let l = load(&args.analysis)?;
     let terms = term_counts(args.max_terms);
-    let rows = study_varying(&l.model, &l.analysis, vary, &terms, args.modes)
-        .map_err(|e| format!("{}: {e}", l.model.name))?;
+    let reference =
+        estimate::reference_for(&l.model, l.analysis.case, l.analysis.coupling, args.modes);
+    let rows = study_against(
+        &l.model,
+        &l.analysis,
+        vary,
+        &terms,
+        args.modes,
+        reference.as_ref().ok(),
+    )
+    .map_err(|e| format!("{}: {e}", l.model.name))?;
+    let reference = reference.map_err(|e| format!("no error estimate: {e}"));
     let n_modes = rows.iter().map(|r| r.omega.len()).max().unwrap_or(0);
     let exact: Option<Vec<f64>> = UniformWing::from_model(&l.model).ok().and_then(|w| {
         let top = rows.last()?.omega.last().copied()?;
@@ -65,8 +77,15 @@ pub fn run(args: &ConvergeArgs) -> Result<(), Failure> {
         .ok()
         .map(|r| r.into_iter().take(n_modes).collect())
     });
+    let reference_hz: Result<Vec<f64>, String> = reference
+        .as_ref()
+        .map(|r| r.omega.iter().take(n_modes).map(|w| hz(*w)).collect())
+        .map_err(|e| e.clone());
     if args.json {
-        return emit(&format!("{}\n", to_json(&l, vary, &rows, exact.as_deref())));
+        return emit(&format!(
+            "{}\n",
+            to_json(&l, vary, &rows, exact.as_deref(), &reference_hz)
+        ));
     }
     emit(&table(
         &l,
@@ -75,17 +94,24 @@ pub fn run(args: &ConvergeArgs) -> Result<(), Failure> {
         &rows,
         n_modes,
         exact.as_deref(),
+        &reference_hz,
         args.max_terms,
     ))
 }
 
-fn to_json(l: &Loaded, vary: Vary, rows: &[Row], exact: Option<&[f64]>) -> serde_json::Value {
+fn to_json(
+    l: &Loaded,
+    vary: Vary,
+    rows: &[Row],
+    exact: Option<&[f64]>,
+    reference_hz: &Result<Vec<f64>, String>,
+) -> serde_json::Value {
     let js: Vec<_> = rows
         .iter()
         .enumerate()
         .map(|(i, r)| {
             let change = (i > 0).then(|| r.change_from(&rows[i - 1]));
-            json!({"terms": r.terms, "hz": r.omega.iter().map(|w| hz(*w)).collect::<Vec<_>>(), "change": change})
+            json!({"terms": r.terms, "hz": r.omega.iter().map(|w| hz(*w)).collect::<Vec<_>>(), "change": change, "error_estimate": r.estimate})
         })
         .collect();
     let fixed = match vary {
@@ -96,11 +122,15 @@ fn to_json(l: &Loaded, vary: Vary, rows: &[Row], exact: Option<&[f64]>) -> serde
     json!({
         "model": l.model.name, "case": l.analysis.case.as_str(),
         "coupling": l.analysis.coupling.as_str(),
+        "basis": l.analysis.basis.as_str(),
         "varied": varied_names(vary), "fixed": fixed, "rows": js,
         "exact_hz": exact.map(|e| e.iter().map(|w| hz(*w)).collect::<Vec<_>>()),
+        "reference_hz": reference_hz.as_ref().ok(),
+        "warnings": reference_hz.as_ref().err().map(|e| vec![e.clone()]).unwrap_or_default(),
     })
 }
 
+#[allow(clippy::too_many_arguments)]
 fn table(
     l: &Loaded,
     vary: Vary,
@@ -108,6 +138,7 @@ fn table(
     rows: &[Row],
     n_modes: usize,
     exact: Option<&[f64]>,
+    reference_hz: &Result<Vec<f64>, String>,
     max_terms: usize,
 ) -> String {
     let range = format!("{}..{}", terms[0], max_terms);
@@ -125,13 +156,18 @@ fn table(
     let mut out = String::new();
     writeln!(
         out,
-        "model: {}\nanalysis: {}, {}, {counts}, sweep {} deg\nelastic frequencies in Hz; (relative change from the row above)",
-        l.model.name, l.analysis.case, l.analysis.coupling, l.model.sweep_deg
+        "model: {}\nanalysis: {}, {}, {counts}, {} basis, sweep {} deg\nelastic frequencies in Hz, (relative change from the row above) and [estimated relative error]",
+        l.model.name, l.analysis.case, l.analysis.coupling, l.analysis.basis, l.model.sweep_deg
     )
     .ok();
     let mut head = format!("{column:>5}");
     for k in 0..n_modes {
-        head.push_str(&format!(" {:>12} {:>10}", format!("mode {}", k + 1), ""));
+        head.push_str(&format!(
+            " {:>12} {:>10} {:>9}",
+            format!("mode {}", k + 1),
+            "",
+            ""
+        ));
     }
     writeln!(out, "{}", head.trim_end()).ok();
     for (i, r) in rows.iter().enumerate() {
@@ -143,25 +179,38 @@ fn table(
                 .and_then(|c| c.get(k))
                 .map(|c| format!("({c:+.1e})"))
                 .unwrap_or_default();
-            line.push_str(&format!(" {:>12} {:>10}", sig(hz(*w), 8), c));
+            let e = r
+                .estimate
+                .get(k)
+                .copied()
+                .flatten()
+                .map(|e| format!("[{e:.1e}]"))
+                .unwrap_or_default();
+            line.push_str(&format!(" {:>12} {:>10} {:>9}", sig(hz(*w), 8), c, e));
         }
         writeln!(out, "{}", line.trim_end()).ok();
     }
-    match exact {
-        Some(e) => {
-            let mut line = format!("{:>5}", "exact");
-            for w in e {
-                line.push_str(&format!(" {:>12} {:>10}", sig(hz(*w), 8), ""));
-            }
-            writeln!(out, "{}", line.trim_end()).ok();
+    let reference_row = |out: &mut String, name: &str, v: &[f64]| {
+        let mut line = format!("{name:>5}");
+        for w in v {
+            line.push_str(&format!(" {:>12} {:>10} {:>9}", sig(*w, 8), "", ""));
         }
-        None => {
-            writeln!(
-                out,
-                "(no exact solution for this model: the rows above are the evidence)"
-            )
-            .ok();
-        }
+        writeln!(out, "{}", line.trim_end()).ok();
+    };
+    if let Ok(r) = reference_hz {
+        reference_row(&mut out, "FE", r);
     }
+    if let Some(e) = exact {
+        let e: Vec<f64> = e.iter().map(|w| hz(*w)).collect();
+        reference_row(&mut out, "exact", &e);
+    }
+    match reference_hz {
+        Ok(_) => writeln!(
+            out,
+            "FE: the finite-element reference, converged and extrapolated; [..]: |Ritz - FE|/FE plus its uncertainty"
+        ),
+        Err(e) => writeln!(out, "{e}"),
+    }
+    .ok();
     out
 }

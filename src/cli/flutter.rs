@@ -21,8 +21,12 @@ pub fn run(args: &FlutterArgs) -> Result<(), Failure> {
         e => format!("{}: {e}", l.model.name),
     })?;
     if args.json {
-        let text = serde_json::to_string(&r).map_err(|e| format!("cannot write JSON: {e}"))?;
-        return emit(&format!("{text}\n"));
+        let mut v = serde_json::to_value(&r).map_err(|e| format!("cannot write JSON: {e}"))?;
+        if let Some(o) = v.as_object_mut() {
+            o.insert("basis".into(), l.analysis.basis.as_str().into());
+            o.insert("warnings".into(), super::warnings_json(&sol).into());
+        }
+        return emit(&format!("{v}\n"));
     }
     if args.csv {
         return emit(&csv(&r));

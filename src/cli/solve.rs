@@ -1,18 +1,56 @@
-//! `wingmodes solve`: the frequency table, or one JSON object.
+//! `wingmodes solve`: the frequency table, or one JSON object. Each elastic mode carries an
+//! estimate of its relative error against the converged finite-element reference
+//! (`wingmodes::estimate`).
 
 use std::fmt::Write;
 
 use serde_json::json;
+use wingmodes::estimate::{self, Estimates, Pairing};
 use wingmodes::shapes;
+use wingmodes::units::hz;
 
 use super::{Failure, Loaded, emit, header, load, sig};
 use crate::SolveArgs;
 
+/// The estimates, or the one-line reason there are none.
+pub type Estimated = Result<Estimates, String>;
+
+/// Estimate every elastic mode of a solution.
+pub fn estimates(l: &Loaded, sol: &wingmodes::Solution) -> Estimated {
+    estimate::estimate(&l.model, sol).map_err(|e| format!("no error estimate: {e}"))
+}
+
+/// The estimate of mode `i` as a table cell: `2.1e-6`, `<=3.0e-1` for a bound above the
+/// reference, `4.0e-5!` where the shapes disagree, `-` for a rigid mode or none.
+pub fn estimate_cell(est: &Estimated, i: usize) -> String {
+    let Ok(e) = est else {
+        return "-".into();
+    };
+    match e.modes.get(i).copied().flatten() {
+        Some(m) => match (m.error, m.pairing) {
+            (Some(v), Pairing::AboveReference) => format!("<={v:.1e}"),
+            (Some(v), Pairing::ShapeMismatch { .. }) => format!("{v:.1e}!"),
+            (Some(v), _) => format!("{v:.1e}"),
+            (None, _) => "-".into(),
+        },
+        None => "-".into(),
+    }
+}
+
+/// What the estimate column and its notes say under a table.
+pub fn estimate_notes(est: &Estimated) -> Vec<String> {
+    match est {
+        Err(e) => vec![e.clone()],
+        Ok(e) => e.notes.iter().map(|n| n.to_string()).collect(),
+    }
+}
+
 pub fn run(args: &SolveArgs) -> Result<(), Failure> {
     let l = load(&args.analysis)?;
     let sol = super::solve(&l)?;
+    let est = estimates(&l, &sol);
     if args.json {
-        return emit(&format!("{}\n", to_json(&l, &sol, args.shapes)));
+        return emit(&format!("{}\n", to_json(&l, &sol, &est, args.shapes)));
     }
     let mut out = String::new();
     writeln!(out, "{}", header(&l, Some(&sol))).ok();
@@ -25,12 +63,13 @@ pub fn run(args: &SolveArgs) -> Result<(), Failure> {
         .ok();
     }
     let head = format!(
-        "{:>5} {:>12} {:>12}  {:<8} {:<16}{}",
+        "{:>5} {:>12} {:>12}  {:<8} {:<14} {:>9}{}",
         "mode",
         "Hz",
         "rad/s",
         "kind",
         "content",
+        "est.error",
         if args.shapes {
             "  nodes y | nodes phi (x/L)"
         } else {
@@ -46,12 +85,13 @@ pub fn run(args: &SolveArgs) -> Result<(), Failure> {
             100.0 * m.bending_fraction.max(1.0 - m.bending_fraction)
         );
         let mut line = format!(
-            "{:>5} {:>12} {:>12}  {:<8} {:<16}",
+            "{:>5} {:>12} {:>12}  {:<8} {:<14} {:>9}",
             m.n,
             sig(m.hz(), 6),
             sig(m.omega, 6),
             kind,
-            content
+            content,
+            estimate_cell(&est, i)
         );
         if args.shapes {
             let s = sol.shape(i, 201);
@@ -73,15 +113,45 @@ pub fn run(args: &SolveArgs) -> Result<(), Failure> {
         }
         writeln!(out, "{}", line.trim_end()).ok();
     }
+    writeln!(
+        out,
+        "est.error: relative error of the frequency against the converged finite-element reference, plus the reference's own uncertainty"
+    )
+    .ok();
+    for n in estimate_notes(&est) {
+        writeln!(out, "note: {n}").ok();
+    }
     emit(&out)
 }
 
-fn to_json(l: &Loaded, sol: &wingmodes::Solution, with_shapes: bool) -> serde_json::Value {
+fn pairing_name(p: Pairing) -> &'static str {
+    match p {
+        Pairing::Paired { .. } => "paired",
+        Pairing::ShapeMismatch { .. } => "shape-mismatch",
+        Pairing::AboveReference => "above-reference",
+        Pairing::NoCounterpart => "no-counterpart",
+    }
+}
+
+fn to_json(
+    l: &Loaded,
+    sol: &wingmodes::Solution,
+    est: &Estimated,
+    with_shapes: bool,
+) -> serde_json::Value {
     let modes: Vec<serde_json::Value> = sol
         .modes()
         .iter()
         .enumerate()
         .map(|(i, m)| {
+            let e = est
+                .as_ref()
+                .ok()
+                .and_then(|e| e.modes.get(i).copied().flatten());
+            let mac = e.and_then(|e| match e.pairing {
+                Pairing::Paired { mac } | Pairing::ShapeMismatch { mac } => Some(mac),
+                _ => None,
+            });
             let mut v = json!({
                 "n": m.n,
                 "omega_rad_s": m.omega,
@@ -89,6 +159,10 @@ fn to_json(l: &Loaded, sol: &wingmodes::Solution, with_shapes: bool) -> serde_js
                 "rigid": m.rigid,
                 "content": m.content(),
                 "bending_fraction": m.bending_fraction,
+                "error_estimate": e.and_then(|e| e.error),
+                "estimate": e.map(|e| pairing_name(e.pairing)),
+                "reference_hz": e.and_then(|e| e.reference).map(|r| hz(r.0)),
+                "mac": mac,
             });
             if with_shapes {
                 let s = sol.shape(i, 101);
@@ -97,6 +171,8 @@ fn to_json(l: &Loaded, sol: &wingmodes::Solution, with_shapes: bool) -> serde_js
             v
         })
         .collect();
+    let mut warnings = super::warnings_json(sol);
+    warnings.extend(estimate_notes(est));
     json!({
         "model": l.model.name,
         "units": l.model.units,
@@ -107,7 +183,7 @@ fn to_json(l: &Loaded, sol: &wingmodes::Solution, with_shapes: bool) -> serde_js
         "basis": l.analysis.basis.as_str(),
         "rigid_modes": sol.rigid_count(),
         "infinite_roots": sol.infinite_roots(),
-        "warnings": super::warnings_json(sol),
+        "warnings": warnings,
         "modes": modes,
     })
 }

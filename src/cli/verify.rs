@@ -1,10 +1,12 @@
-//! `wingmodes verify`: Ritz frequencies against the exact solution of the same beam model, when
-//! the model has one (uniform properties, no point masses, no spring).
+//! `wingmodes verify`: Ritz frequencies against a reference of the same beam model: the exact
+//! solution where one exists (uniform wings), the converged finite-element reference
+//! everywhere else, side by side with their relative difference.
 
 use std::fmt::Write;
 
 use serde_json::json;
 use wingmodes::error::NoExact;
+use wingmodes::estimate::{self, MAC_THRESHOLD};
 use wingmodes::exact::{self, UniformWing, Unpaired};
 use wingmodes::units::hz;
 use wingmodes::{Solution, model::Case};
@@ -12,7 +14,7 @@ use wingmodes::{Solution, model::Case};
 use super::{Failure, Loaded, emit, header, load, sig};
 use crate::VerifyArgs;
 
-/// Elastic modes compared with the exact solution.
+/// Elastic modes compared with the reference.
 const COMPARED: usize = 8;
 
 /// Points of the first exact root search grid, and how often it is refined (×4) while roots
@@ -20,13 +22,25 @@ const COMPARED: usize = 8;
 const GRID: usize = 1000;
 const REFINEMENTS: usize = 3;
 
-/// Exact ω per Ritz mode: `Some(0)` for rigid modes, `None` where nothing was paired.
-struct Paired {
-    exact: Vec<Option<f64>>,
-    unpaired: Option<Unpaired>,
+/// Which reference the modes were compared with.
+enum Kind {
+    Exact,
+    FiniteElement,
 }
 
-fn compare(l: &Loaded, sol: &Solution) -> Result<Paired, NoExact> {
+/// The reference per Ritz mode: `Some(0)` for rigid modes, `None` where nothing was paired;
+/// for the finite-element reference also its uncertainty and the shapes' agreement (MAC).
+struct Paired {
+    kind: Kind,
+    reference: Vec<Option<f64>>,
+    uncertainty: Vec<Option<f64>>,
+    mac: Vec<Option<f64>>,
+    unpaired: Option<Unpaired>,
+    /// Why there is no exact solution, when the finite-element reference stands in.
+    no_exact: Option<NoExact>,
+}
+
+fn exact_compare(l: &Loaded, sol: &Solution) -> Result<Paired, NoExact> {
     let wing = UniformWing::from_model(&l.model)?;
     let ritz: Vec<f64> = sol.elastic().take(COMPARED).map(|m| m.omega).collect();
     let c = exact::compare(
@@ -38,22 +52,60 @@ fn compare(l: &Loaded, sol: &Solution) -> Result<Paired, NoExact> {
         REFINEMENTS,
     )?;
     let mut it = c.exact.into_iter();
-    let exact = sol
+    let reference: Vec<Option<f64>> = sol
         .modes()
         .iter()
         .map(|m| if m.rigid { Some(0.0) } else { it.next() })
         .collect();
+    let n = reference.len();
     Ok(Paired {
-        exact,
+        kind: Kind::Exact,
+        reference,
+        uncertainty: vec![None; n],
+        mac: vec![None; n],
         unpaired: c.unpaired,
+        no_exact: None,
     })
 }
 
+fn fe_compare(l: &Loaded, sol: &Solution, why: NoExact) -> Result<Paired, String> {
+    let n_el = sol.elastic().count().min(COMPARED);
+    let r = estimate::reference_for(&l.model, l.analysis.case, l.analysis.coupling, n_el)
+        .map_err(|e| format!("no reference: {e}"))?;
+    let n = sol.modes().len();
+    let mut p = Paired {
+        kind: Kind::FiniteElement,
+        reference: vec![None; n],
+        uncertainty: vec![None; n],
+        mac: vec![None; n],
+        unpaired: None,
+        no_exact: Some(why),
+    };
+    let mut k = 0;
+    for (i, m) in sol.modes().iter().enumerate() {
+        if m.rigid {
+            p.reference[i] = Some(0.0);
+            continue;
+        }
+        if k < r.omega.len() && k < COMPARED {
+            p.reference[i] = Some(r.omega[k]);
+            p.uncertainty[i] = Some(r.uncertainty[k]);
+            p.mac[i] = Some(estimate::mac(&l.model, sol, i, &r, k));
+        }
+        k += 1;
+    }
+    Ok(p)
+}
+
+/// What the exact reference is, in words.
 fn describe(l: &Loaded) -> &'static str {
     let me = l.model.stations[0].me;
     match (l.analysis.case, me != 0.0) {
         (Case::Cantilever, true) => {
-            "uniform cantilever with mass coupling: six exponential solutions of the coupled equations"
+            "uniform cantilever with mass coupling: six exponential solutions of the coupled equations, clamped root"
+        }
+        (Case::Cantilever, false) => {
+            "uniform cantilever: boundary determinant of paper appendix C with the root clamped"
         }
         (_, true) => {
             "uniform wing with mass coupling on a rigid fuselage: six exponential solutions, boundary determinant"
@@ -65,49 +117,80 @@ fn describe(l: &Loaded) -> &'static str {
 pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
     let l = load(&args.analysis)?;
     let sol = super::solve(&l)?;
-    let cmp = compare(&l, &sol);
+    let cmp = match exact_compare(&l, &sol) {
+        Ok(p) => Ok(p),
+        Err(NoExact::NoElasticMode) => {
+            Err("the Ritz solution has no elastic mode to compare".into())
+        }
+        Err(why) => fe_compare(&l, &sol, why),
+    };
     if args.json {
         return emit(&format!("{}\n", to_json(&l, &sol, &cmp)));
     }
     let mut out = String::new();
     writeln!(out, "{}", header(&l, Some(&sol))).ok();
-    match cmp {
+    match &cmp {
         Err(reason) => {
-            writeln!(
-                out,
-                "no exact solution applies: {reason}.\n\
-                 Exact references cover uniform wings without point masses or spring.\n\
-                 See how the frequencies settle as terms are added: wingmodes converge {}",
-                args.analysis.model.display()
-            )
-            .ok();
+            writeln!(out, "{reason}").ok();
         }
         Ok(c) => {
-            writeln!(out, "exact: {}", describe(&l)).ok();
-            table(&mut out, &sol, &c);
+            match (&c.kind, c.no_exact) {
+                (Kind::Exact, _) => writeln!(out, "reference: exact, {}", describe(&l)),
+                (Kind::FiniteElement, why) => writeln!(
+                    out,
+                    "reference: finite element, converged and extrapolated (no exact solution: {})",
+                    why.map(|w| w.to_string()).unwrap_or_default()
+                ),
+            }
+            .ok();
+            table(&mut out, &sol, c);
         }
     }
     emit(&out)
 }
 
-fn to_json(l: &Loaded, sol: &Solution, cmp: &Result<Paired, NoExact>) -> serde_json::Value {
-    let (exact, reason, note) = match cmp {
-        Ok(c) => (c.exact.clone(), None, c.unpaired.map(|u| u.to_string())),
-        Err(r) => (vec![None; sol.modes().len()], Some(r.to_string()), None),
+fn rel(ritz: f64, reference: f64) -> f64 {
+    if reference > 0.0 {
+        (ritz - reference) / reference
+    } else {
+        0.0
+    }
+}
+
+fn to_json(l: &Loaded, sol: &Solution, cmp: &Result<Paired, String>) -> serde_json::Value {
+    let n = sol.modes().len();
+    let (reference, uncertainty, mac, kind, note, reason) = match cmp {
+        Ok(c) => (
+            c.reference.clone(),
+            c.uncertainty.clone(),
+            c.mac.clone(),
+            Some(match c.kind {
+                Kind::Exact => "exact",
+                Kind::FiniteElement => "finite-element",
+            }),
+            c.unpaired.map(|u| u.to_string()),
+            c.no_exact.map(|w| w.to_string()),
+        ),
+        Err(r) => (
+            vec![None; n],
+            vec![None; n],
+            vec![None; n],
+            None,
+            None,
+            Some(r.clone()),
+        ),
     };
     let modes: Vec<_> = sol
         .modes()
         .iter()
-        .zip(&exact)
-        .map(|(m, e)| {
-            let rel = match e {
-                Some(w) if *w > 0.0 => Some((m.omega - w) / w),
-                Some(_) => Some(0.0),
-                None => None,
-            };
+        .enumerate()
+        .map(|(i, m)| {
+            let r = reference[i];
             json!({
                 "n": m.n, "omega_rad_s": m.omega, "frequency_hz": m.hz(), "rigid": m.rigid,
-                "exact_hz": e.map(hz), "rel_error": rel,
+                "reference_hz": r.map(hz), "rel_error": r.map(|w| rel(m.omega, w)),
+                "reference_uncertainty": uncertainty[i], "mac": mac[i],
+                "shapes_agree": mac[i].map(|v| v >= MAC_THRESHOLD),
             })
         })
         .collect();
@@ -115,38 +198,71 @@ fn to_json(l: &Loaded, sol: &Solution, cmp: &Result<Paired, NoExact>) -> serde_j
         "model": l.model.name, "units": l.model.units,
         "case": l.analysis.case.as_str(), "coupling": l.analysis.coupling.as_str(),
         "bending_modes": l.analysis.bending_modes, "torsion_modes": l.analysis.torsion_modes,
-        "exact": cmp.is_ok(), "reason": reason, "note": note, "modes": modes,
+        "basis": l.analysis.basis.as_str(),
+        "reference": kind, "no_exact_because": reason, "note": note,
+        "warnings": super::warnings_json(sol), "modes": modes,
     })
 }
 
-/// Ritz against exact, one row per mode that has a partner.
+/// Ritz against the reference, one row per mode that has a partner.
 fn table(out: &mut String, sol: &Solution, c: &Paired) {
-    writeln!(
-        out,
+    let fe = matches!(c.kind, Kind::FiniteElement);
+    let mut head = format!(
         "{:>5} {:>14} {:>14} {:>10}",
-        "mode", "Ritz Hz", "exact Hz", "rel error"
-    )
-    .ok();
-    for (m, e) in sol.modes().iter().zip(&c.exact) {
+        "mode", "Ritz Hz", "reference Hz", "rel diff"
+    );
+    if fe {
+        head.push_str(&format!(" {:>9} {:>6}", "ref unc", "MAC"));
+    }
+    writeln!(out, "{head}").ok();
+    let mut mismatched = Vec::new();
+    for (i, (m, e)) in sol.modes().iter().zip(&c.reference).enumerate() {
         match (m.rigid, e) {
-            (true, _) => writeln!(
-                out,
-                "{:>5} {:>14} {:>14} {:>10}",
-                m.n, "0 (rigid)", "0", "-"
-            ),
-            (false, Some(w)) => writeln!(
-                out,
-                "{:>5} {:>14} {:>14} {:>10.1e}",
-                m.n,
-                sig(m.hz(), 9),
-                sig(hz(*w), 9),
-                (m.omega - w) / w
-            ),
-            (false, None) => continue,
+            (true, _) => {
+                writeln!(
+                    out,
+                    "{:>5} {:>14} {:>14} {:>10}",
+                    m.n, "0 (rigid)", "0", "-"
+                )
+                .ok();
+            }
+            (false, Some(w)) => {
+                let mut line = format!(
+                    "{:>5} {:>14} {:>14} {:>10.1e}",
+                    m.n,
+                    sig(m.hz(), 9),
+                    sig(hz(*w), 9),
+                    rel(m.omega, *w)
+                );
+                if fe {
+                    let mac = c.mac[i].unwrap_or(0.0);
+                    let flag = if mac < MAC_THRESHOLD {
+                        mismatched.push(m.n);
+                        " shapes differ"
+                    } else {
+                        ""
+                    };
+                    line.push_str(&format!(
+                        " {:>9.1e} {:>6.3}{flag}",
+                        c.uncertainty[i].unwrap_or(0.0),
+                        mac
+                    ));
+                }
+                writeln!(out, "{line}").ok();
+            }
+            (false, None) => {}
         }
-        .ok();
     }
     if let Some(n) = c.unpaired {
         writeln!(out, "note: {n}").ok();
+    }
+    if !mismatched.is_empty() {
+        let list: Vec<String> = mismatched.iter().map(|m| m.to_string()).collect();
+        writeln!(
+            out,
+            "note: mode {} pairs by position with a reference mode whose shape differs (MAC < {MAC_THRESHOLD}): close modes in another order, or a mode the Ritz basis misses",
+            list.join(", ")
+        )
+        .ok();
     }
 }

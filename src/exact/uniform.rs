@@ -52,6 +52,9 @@ pub struct UniformWing {
     pub ei: f64,
     pub gj: f64,
     pub fuselage: Fuselage,
+    /// The suspension spring `(α, eα)`: it acts in the symmetric case only, where the exact
+    /// solutions do not cover it.
+    pub spring: (f64, f64),
 }
 
 /// `(y, y', y'', y''', φ, φ')` of a fundamental solution at one point.
@@ -136,9 +139,6 @@ impl UniformWing {
         if !model.point_masses.is_empty() {
             return Err(NoExact::PointMasses);
         }
-        if model.suspension.stiffness != 0.0 {
-            return Err(NoExact::Spring);
-        }
         if s0.m <= 0.0 {
             return Err(NoExact::NoDistributedMass);
         }
@@ -151,6 +151,7 @@ impl UniformWing {
             ei: s0.ei,
             gj: s0.gj,
             fuselage: model.fuselage,
+            spring: (model.suspension.stiffness, model.suspension.e),
         })
     }
 
@@ -161,6 +162,12 @@ impl UniformWing {
         }
         if case == Case::Symmetric && coupling == Coupling::Torsion && self.sweep.sin() != 0.0 {
             return Err(NoExact::NeedsUnswept { case, coupling });
+        }
+        // The spring acts in the symmetric case, unless the analysis moves nothing it holds
+        // (torsion only with the spring on the elastic axis).
+        let (alpha, e) = self.spring;
+        if case == Case::Symmetric && alpha > 0.0 && (coupling.has_bending() || e != 0.0) {
+            return Err(NoExact::Spring);
         }
         Ok(())
     }

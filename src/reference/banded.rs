@@ -1,5 +1,6 @@
 //! Symmetric banded matrices with a small dense border, and their LDLᵀ factorization without
-//! pivoting: the inertia (count of negative pivots), the log-determinant and solves.
+//! pivoting: the inertia (count of negative pivots), the log-determinant and solves
+//! (`docs/method.md` §"Finite-element reference model", Eigenvalues).
 //!
 //! The finite-element matrices have a narrow band over the nodal degrees of freedom plus at
 //! most two "border" coordinates (the free rigid root motions), which couple to every nodal

@@ -1,4 +1,5 @@
-//! The lowest elastic eigenvalues of `K x = λ M x` by Sturm counts, and their vectors.
+//! The lowest elastic eigenvalues of `K x = λ M x` by Sturm counts, and their vectors
+//! (`docs/method.md` §"Finite-element reference model", Eigenvalues).
 //!
 //! The number of negative pivots of `K − σM = L D Lᵀ` is the number of eigenvalues below σ
 //! (Sylvester's law of inertia). That holds when `M` is only semidefinite (massless unknowns

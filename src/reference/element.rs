@@ -1,4 +1,5 @@
-//! One beam element whose shapes follow the stiffness.
+//! One beam element whose shapes follow the stiffness
+//! (`docs/method.md` §"Finite-element reference model", Elements).
 //!
 //! In an element the bending moment `EI y''` and the torque `GJ φ'` of a natural mode are
 //! smooth (their derivatives are the shear and the inertia loads, whatever EI and GJ do),

@@ -1,4 +1,5 @@
-//! The finite-element reference: one beam, meshed ever finer, extrapolated.
+//! The finite-element reference: one beam, meshed ever finer, extrapolated
+//! (`docs/method.md` §"Finite-element reference model", Convergence).
 //!
 //! # The model
 //!

@@ -1,5 +1,6 @@
 //! The discrete model: scaled properties, root coordinates, mesh, degrees of freedom and the
-//! assembled stiffness and mass.
+//! assembled stiffness and mass (`docs/method.md` §"Finite-element reference model": Mesh,
+//! Root).
 //!
 //! # Scaling
 //!

@@ -1,4 +1,5 @@
-//! An independent reference for any wing: a finite-element model of the same beam.
+//! An independent reference for any wing: a finite-element model of the same beam
+//! (`docs/method.md` §"Finite-element reference model").
 //!
 //! The Ritz solver expands the wing in a few smooth global functions; this module discretizes
 //! the same energies with local elements instead, so the two share nothing but the model and

@@ -26,6 +26,8 @@ pub enum Action {
     DeleteStation,
     CycleCase,
     CycleCoupling,
+    /// Switch between the cantilever and the enriched basis.
+    CycleBasis,
     BendingModes(i8),
     TorsionModes(i8),
     /// Select mode n (1-based, as numbered in the Modes list).

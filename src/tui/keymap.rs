@@ -185,6 +185,12 @@ pub const KEYMAP: &[Binding] = &[
     },
     Binding {
         modes: NORMAL,
+        keys: Keys::Each(&[(ch('e'), Action::CycleBasis)]),
+        what: "basis: cantilever > enriched (static responses at masses, steps, kinks)",
+        hint: None,
+    },
+    Binding {
+        modes: NORMAL,
         keys: Keys::Each(&[
             (ch('['), Action::BendingModes(-1)),
             (ch(']'), Action::BendingModes(1)),

@@ -35,14 +35,23 @@ pub fn buffer_text(buf: &Buffer) -> String {
     out
 }
 
-/// Apply keys as a user would. Nothing that touches the disk is carried out (the status bar
-/// says what would have been); a quit ends the replay. Returns whether the replay reached a
-/// quit.
+/// How long a headless replay waits at most for the pending background job (the error
+/// estimates) before the frame is drawn without it.
+pub const BACKGROUND_WAIT: std::time::Duration = std::time::Duration::from_secs(60);
+
+/// Apply keys as a user would, then wait for the pending background job, so that the frame
+/// drawn next is the same on every run. Nothing that touches the disk is carried out (the
+/// status bar says what would have been); a quit ends the replay. Returns whether the replay
+/// reached a quit.
 pub fn replay(app: &mut App, keys: &[Key]) -> bool {
+    let mut quit = false;
     for &key in keys {
         let not_done = match handle_key(app, key) {
             Effect::None => continue,
-            Effect::Quit => return true,
+            Effect::Quit => {
+                quit = true;
+                break;
+            }
             Effect::Save(path) | Effect::Overwrite(path) => {
                 format!("not saved to {}", path.display())
             }
@@ -52,5 +61,6 @@ pub fn replay(app: &mut App, keys: &[Key]) -> bool {
         };
         app.note(format!("render never writes files: {not_done}"));
     }
-    false
+    app.wait_background(BACKGROUND_WAIT);
+    quit
 }

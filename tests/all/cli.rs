@@ -175,7 +175,11 @@ fn solve_table_has_one_row_per_mode() {
         let out = stdout(&wingmodes(&args));
         assert!(out.contains("generic transport wing with engine"));
         out.lines()
-            .filter(|l| l.contains("elastic") || l.contains("rigid"))
+            .filter(|l| {
+                l.split_whitespace()
+                    .next()
+                    .is_some_and(|w| w.parse::<usize>().is_ok())
+            })
             .count()
     };
     // symmetric: a0, a1..a10, b0, b1..b8
@@ -304,19 +308,20 @@ fn verify_compares_ritz_with_exact() {
         "--json",
     ]));
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["exact"], true);
+    assert_eq!(v["reference"], "exact");
+    assert_eq!(v["basis"], "cantilever");
     let modes = v["modes"].as_array().unwrap();
     let elastic: Vec<&serde_json::Value> = modes.iter().filter(|m| m["rigid"] == false).collect();
     let exact: Vec<f64> = elastic
         .iter()
         .take(4)
-        .map(|m| m["exact_hz"].as_f64().unwrap())
+        .map(|m| m["reference_hz"].as_f64().unwrap())
         .collect();
     assert_row(
         &exact,
         &[8.64871, 25.0489, 51.1264, 75.0164],
         1e-5,
-        "verify exact_hz",
+        "verify reference_hz",
     );
     for m in elastic.iter().take(4) {
         let e = m["rel_error"].as_f64().unwrap();
@@ -330,22 +335,63 @@ fn verify_compares_ritz_with_exact() {
     ]));
     assert!(table.contains("boundary determinant"), "{table}");
     assert!(table.contains("7.91381"), "{table}");
+    // A cantilever is not "a uniform wing on a rigid fuselage".
+    assert!(table.contains("uniform cantilever"), "{table}");
+    assert!(!table.contains("fuselage"), "{table}");
 }
 
 #[test]
-fn verify_outside_exact_families_is_not_an_error() {
+fn verify_outside_exact_families_uses_the_finite_element_reference() {
     let o = wingmodes(&["verify", "models/transport_wing.yaml"]);
     let out = stdout(&o);
-    assert!(out.contains("no exact solution applies"));
-    assert!(out.contains("wingmodes converge"));
+    assert!(out.contains("reference: finite element"), "{out}");
+    assert!(out.contains("not uniform"), "{out}");
+    for col in ["Ritz Hz", "reference Hz", "rel diff", "MAC"] {
+        assert!(out.contains(col), "{col}: {out}");
+    }
     let v: serde_json::Value = serde_json::from_str(&stdout(&wingmodes(&[
         "verify",
         "models/transport_wing.yaml",
         "--json",
     ])))
     .unwrap();
-    assert_eq!(v["exact"], false);
-    assert!(v["reason"].as_str().unwrap().contains("not uniform"));
+    assert_eq!(v["reference"], "finite-element");
+    assert_eq!(v["basis"], "enriched");
+    assert!(
+        v["no_exact_because"]
+            .as_str()
+            .unwrap()
+            .contains("not uniform")
+    );
+    let elastic: Vec<&serde_json::Value> = v["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|m| m["rigid"] == false)
+        .collect();
+    // The first eight are compared: Ritz lies above the reference, within 1e-4 for the first
+    // four at N = 10, M = 8 (enriched), and the shapes agree.
+    for (k, m) in elastic.iter().take(8).enumerate() {
+        let rel = m["rel_error"].as_f64().unwrap();
+        let ritz = m["frequency_hz"].as_f64().unwrap();
+        let reference = m["reference_hz"].as_f64().unwrap();
+        assert_rel(
+            ritz,
+            reference * (1.0 + rel),
+            1e-12,
+            "rel_error is (Ritz - ref)/ref",
+        );
+        assert!(
+            rel > -1e-10,
+            "mode {}: Ritz below the reference ({rel})",
+            k + 1
+        );
+        if k < 4 {
+            assert!(rel < 1e-4, "mode {}: {rel}", k + 1);
+        }
+        assert_eq!(m["shapes_agree"], true, "mode {}", k + 1);
+    }
+    assert!(elastic[8]["reference_hz"].is_null());
 }
 
 #[test]

@@ -73,7 +73,9 @@ fn json_follows_the_contract() {
             "lift_slope",
             "reference_semichord",
             "k_method",
-            "stats"
+            "stats",
+            "basis",
+            "warnings"
         ]
     );
     assert_eq!(v["model"], "Goland wing");

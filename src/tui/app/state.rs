@@ -12,11 +12,13 @@ use super::fields;
 use super::history::{History, UNDO_DEPTH};
 use crate::determinant::{Method, Sweep};
 use crate::error::SolveError;
+use crate::estimate::Estimates;
 use crate::model::{
     ChangedOnDisk, EMBEDDED_EXAMPLE, EMBEDDED_NAME, Field, FileIdentity, Layout, LoadedModel,
     Model, OriginalText, SaveText, Saved, Station, num,
 };
 use crate::solver::{Analysis, DEFAULT_SWEEP_POINTS, Solution, Solver, sweep_points};
+use crate::tui::background::{Background, Outcome, Request};
 use crate::tui::event::Waker;
 use crate::tui::keymap;
 
@@ -204,6 +206,12 @@ pub struct App {
     /// Wakes the terminal loop from another thread (a background job's result).
     pub(super) waker: Option<Waker>,
     solver: Solver,
+    /// Off-key-path work (the error estimates), and the generation of the model and analysis
+    /// now on screen: every successful solve is a new one.
+    background: Background,
+    generation: u64,
+    /// The newest estimates received and the generation they belong to.
+    estimates: Option<(u64, Result<Estimates, String>)>,
 }
 
 impl App {
@@ -241,6 +249,9 @@ impl App {
             offer: None,
             waker: None,
             solver: Solver::new(),
+            background: Background::new(),
+            generation: 0,
+            estimates: None,
         };
         if app.resolve().is_ok() {
             app.selected = app.first_elastic();
@@ -352,6 +363,51 @@ impl App {
         self.solve_error.as_ref()
     }
 
+    /// The newest error estimates received, and whether they belong to the solution on screen
+    /// (else they are the previous one's, and the current ones are being computed).
+    pub fn estimates(&self) -> Option<(&Result<Estimates, String>, bool)> {
+        self.estimates
+            .as_ref()
+            .map(|(g, e)| (e, *g == self.generation))
+    }
+
+    /// Whether a background job (the current estimates) has not answered yet.
+    pub fn background_pending(&self) -> bool {
+        self.background.pending()
+    }
+
+    /// Take the background outcomes that have arrived, without waiting; whether any did (the
+    /// screen then needs a redraw).
+    pub fn receive_background(&mut self) -> bool {
+        let got = self.background.poll();
+        let any = !got.is_empty();
+        self.store(got);
+        any
+    }
+
+    /// Wait (at most `timeout`) for the pending background job and take its outcome: headless
+    /// frames are drawn after it, so they do not depend on timing.
+    pub fn wait_background(&mut self, timeout: std::time::Duration) {
+        let got = self.background.wait(timeout);
+        self.store(got);
+    }
+
+    fn store(&mut self, outcomes: Vec<Outcome>) {
+        for o in outcomes {
+            match o {
+                Outcome::Estimate { generation, result } => {
+                    if self
+                        .estimates
+                        .as_ref()
+                        .is_none_or(|(g, _)| generation >= *g)
+                    {
+                        self.estimates = Some((generation, result));
+                    }
+                }
+            }
+        }
+    }
+
     pub fn message(&self) -> Option<&Message> {
         self.message.as_ref()
     }
@@ -399,8 +455,12 @@ impl App {
         self.waker.as_ref()
     }
 
+    /// Set the terminal loop's waker: the background worker wakes the loop through it when an
+    /// outcome is ready (the estimates); an outcome that arrived before is taken now.
     pub fn set_waker(&mut self, waker: Option<Waker>) {
+        self.background.set_waker(waker.clone());
         self.waker = waker;
+        self.receive_background();
     }
 
     /// The model as it would be saved: with the current analysis settings as its stored
@@ -426,6 +486,9 @@ impl App {
         }
         if now.torsion_modes != file.torsion_modes {
             a.torsion_modes = Some(now.torsion_modes);
+        }
+        if now.basis != file.basis {
+            a.basis = Some(now.basis);
         }
     }
 
@@ -634,6 +697,12 @@ impl App {
             });
         match solved {
             Ok((sol, sweep)) => {
+                self.generation += 1;
+                self.background.submit(Request::Estimate {
+                    generation: self.generation,
+                    model: Box::new(self.model.clone()),
+                    analysis: self.analysis,
+                });
                 self.sweep = Some(sweep);
                 self.selected = self.selected.min(sol.modes().len().saturating_sub(1));
                 self.solution = Some(sol);

@@ -36,6 +36,14 @@ pub fn update(app: &mut App, action: Action) -> Effect {
         Action::DeleteStation => delete_station(app),
         Action::CycleCase => cycle(app, |a| a.case = a.case.next(), "case"),
         Action::CycleCoupling => cycle(app, |a| a.coupling = a.coupling.next(), "coupling"),
+        Action::CycleBasis => {
+            let mut a = app.analysis;
+            a.basis = a.basis.next();
+            match app.set_analysis(a) {
+                Ok(()) => app.info(format!("basis: {}", a.basis)),
+                Err(e) => app.error(format!("refused: {e}")),
+            }
+        }
         Action::BendingModes(d) => change_terms(app, d, true),
         Action::TorsionModes(d) => change_terms(app, d, false),
         Action::SelectMode(n) => select_mode(app, n),

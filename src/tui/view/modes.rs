@@ -1,5 +1,7 @@
-//! The Modes list: n, Hz, rad/s, bending/torsion content and the change from the baseline.
-//! Columns drop out, least important first, when the panel is narrow.
+//! The Modes list: n, Hz, rad/s, bending/torsion content, the estimated error against the
+//! finite-element reference and the change from the baseline. Columns drop out, least
+//! important first (rad/s, then content, then the estimate), when the panel is narrow. The estimates arrive from
+//! the background worker: until the current ones do, the previous ones are shown marked `~`.
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Rect};
@@ -7,8 +9,33 @@ use ratatui::style::Modifier;
 use ratatui::widgets::{Cell, Row, Table, TableState};
 
 use super::Theme;
+use crate::estimate::Pairing;
 use crate::tui::app::{App, Panel};
 use crate::tui::format::freq;
+
+/// Width of the estimate column: `~2.1e-10`, `<3e-1`.
+const ERR_WIDTH: u16 = 8;
+
+/// The estimate of mode `i` as the panel shows it.
+fn err_cell(app: &App, i: usize) -> String {
+    let Some((est, current)) = app.estimates() else {
+        return "…".into();
+    };
+    let mark = if current { "" } else { "~" };
+    let Ok(e) = est else {
+        return format!("{mark}-");
+    };
+    match e.modes.get(i).copied().flatten() {
+        Some(m) => match (m.error, m.pairing) {
+            (Some(v), Pairing::AboveReference) => format!("{mark}<{v:.0e}"),
+            (Some(v), Pairing::ShapeMismatch { .. }) => format!("{mark}{v:.0e}!"),
+            (Some(v), _) => format!("{mark}{v:.1e}"),
+            (None, _) => format!("{mark}-"),
+        },
+        None if !current => "~".into(),
+        None => "-".into(),
+    }
+}
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let focused = app.focus() == Panel::Modes;
@@ -23,8 +50,10 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         return;
     };
     let inner = area.width.saturating_sub(2);
-    let with_rad = inner >= 34;
-    let with_content = inner >= 25;
+    // n, Hz and Δ% always; the estimate from 27 columns, content from 34, rad/s from 43.
+    let with_err = inner >= 27;
+    let with_content = inner >= 34;
+    let with_rad = inner >= 43;
     let mut widths = vec![Constraint::Length(3), Constraint::Length(7)];
     let mut head = vec![" n".to_string(), "     Hz".to_string()];
     if with_rad {
@@ -34,6 +63,10 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     if with_content {
         widths.push(Constraint::Length(5));
         head.push("kind".into());
+    }
+    if with_err {
+        widths.push(Constraint::Length(ERR_WIDTH));
+        head.push(format!("{:>8}", "err"));
     }
     widths.push(Constraint::Length(7));
     head.push(format!("{:>7}", theme.delta()));
@@ -58,6 +91,14 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                 format!("{tag}{:>3.0}%", 100.0 * share)
             };
             cells.push(Cell::from(c));
+        }
+        if with_err {
+            let err = if m.rigid {
+                "-".to_string()
+            } else {
+                err_cell(app, i)
+            };
+            cells.push(Cell::from(format!("{err:>8}")));
         }
         let delta = match app.baseline().and_then(|b| b.get(i)) {
             Some(&b0) if b0 > 0.0 && !m.rigid => format!("{:>+6.2}%", 100.0 * (m.hz() - b0) / b0),

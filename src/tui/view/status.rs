@@ -37,13 +37,14 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let [msg, bar] = Layout::vertical([Constraint::Length(1), Constraint::Length(1)]).areas(area);
     let a = app.analysis();
     let left = format!(
-        " {}{} | {} {} N={} M={}",
+        " {}{} | {} {} N={} M={} {}",
         app.name(),
         if app.modified() { " [+] modified" } else { "" },
         a.case,
         a.coupling,
         a.bending_modes,
-        a.torsion_modes
+        a.torsion_modes,
+        a.basis
     );
     let hint = format!(
         " {} ",
