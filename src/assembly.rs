@@ -148,7 +148,20 @@ fn properties_at(stations: &[Station], rule: &Rule) -> Vec<Station> {
         .iter()
         .map(|&(k, xi)| {
             let (a, b) = (&stations[k], &stations[k + 1]);
-            a.lerp(b, (xi - a.x) / (b.x - a.x))
+            let (u, v, h) = (xi - a.x, b.x - xi, b.x - a.x);
+            // From the nearer end, so that a stiffness falling by decades within the interval
+            // keeps its digits near the soft end (where the static responses divide by it).
+            let near = |p: f64, q: f64| crate::basis::enrichment::lerp_near(p, q, u, v, h);
+            Station {
+                x: xi,
+                m: near(a.m, b.m),
+                me: near(a.me, b.me),
+                im: near(a.im, b.im),
+                ei: near(a.ei, b.ei),
+                gj: near(a.gj, b.gj),
+                chord: None,
+                ea: None,
+            }
         })
         .collect()
 }

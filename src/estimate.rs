@@ -96,7 +96,17 @@ pub fn reference_for(
 
 /// Compute the reference for every elastic mode (up to [`REFERENCE_MODES`]) and estimate.
 pub fn estimate(model: &Model, solution: &Solution) -> Result<Estimates, FemError> {
-    let n = solution.elastic().count();
+    estimate_first(model, solution, REFERENCE_MODES)
+}
+
+/// [`estimate`] with the reference computed for at most `modes` elastic modes (those above are
+/// bounded from the highest of them).
+pub fn estimate_first(
+    model: &Model,
+    solution: &Solution,
+    modes: usize,
+) -> Result<Estimates, FemError> {
+    let n = solution.elastic().count().min(modes.max(1));
     if n == 0 {
         return Ok(Estimates {
             modes: vec![None; solution.modes().len()],

@@ -29,9 +29,22 @@ const SERIES_TERMS: usize = 200;
 /// function of ξ (times logarithms where the stiffness varies), smooth between its kinks.
 const STATIC_WAVENUMBER: f64 = 2.0;
 
+/// The linear interpolation from `pa` (at distance `u`) to `pb` (at distance `v`) over an
+/// interval of length `h = u + v`, from the nearer end: near the soft end of a property that
+/// falls by decades, `pa + (pb − pa) u/h` would cancel all but a few digits.
+pub fn lerp_near(pa: f64, pb: f64, u: f64, v: f64, h: f64) -> f64 {
+    if u <= v {
+        pa + (pb - pa) * (u / h)
+    } else {
+        pb + (pa - pb) * (v / h)
+    }
+}
+
 /// `∫₀^u t^j / (p (1 + r t)) dt` for j = 0, 1, 2: the series `(u^{j+1}/p) Σ (−z)^n/(j+n+1)`
-/// with `z = r u` while `|z| ≤ ½`, the closed form through `ln(1 + z)` beyond.
-fn partial(p: f64, r: f64, u: f64) -> [f64; 3] {
+/// with `z = r u` while `|z| ≤ ½`, the closed form through `ln(1 + z)` beyond, with
+/// `1 + z = ratio` given (the property's value at `u` over `p`, computed from the nearer end
+/// of the interval, so that a property falling by many decades loses no digits there).
+fn partial(p: f64, r: f64, u: f64, ratio: f64) -> [f64; 3] {
     let z = r * u;
     if z.abs() <= SERIES_LIMIT {
         let mut out = [0.0; 3];
@@ -50,7 +63,7 @@ fn partial(p: f64, r: f64, u: f64) -> [f64; 3] {
         }
         out
     } else {
-        let l = z.ln_1p();
+        let l = ratio.ln();
         [
             l / (r * p),
             (u / r - l / (r * r)) / p,
@@ -105,8 +118,9 @@ impl InverseMoments {
     fn within(&self, i: usize, u: f64) -> [f64; 3] {
         let a = self.start[i];
         let (pa, pb) = self.ends[i];
-        let r = (pb - pa) / (pa * self.len[i]);
-        let j = partial(pa, r, u);
+        let h = self.len[i];
+        let r = (pb - pa) / (pa * h);
+        let j = partial(pa, r, u, lerp_near(pa, pb, u, h - u, h) / pa);
         [j[0], a * j[0] + j[1], a * a * j[0] + 2.0 * a * j[1] + j[2]]
     }
 
@@ -122,8 +136,9 @@ impl InverseMoments {
     pub fn value(&self, xi: f64) -> f64 {
         let i = self.locate(xi);
         let (pa, pb) = self.ends[i];
-        let t = ((xi - self.start[i]) / self.len[i]).clamp(0.0, 1.0);
-        pa + (pb - pa) * t
+        let (a, h) = (self.start[i], self.len[i]);
+        let u = (xi - a).clamp(0.0, h);
+        lerp_near(pa, pb, u, (a + h - xi).clamp(0.0, h), h)
     }
 
     /// `dP/dξ` at ξ.

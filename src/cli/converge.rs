@@ -68,9 +68,11 @@ pub fn run(args: &ConvergeArgs) -> Result<(), Failure> {
     let n_modes = rows.iter().map(|r| r.omega.len()).max().unwrap_or(0);
     let exact: Option<Vec<f64>> = UniformWing::from_model(&l.model).ok().and_then(|w| {
         let top = rows.last()?.omega.last().copied()?;
-        w.frequencies(
+        let low = rows.last()?.omega.first().copied()?;
+        w.frequencies_from(
             l.analysis.case,
             l.analysis.coupling,
+            1e-3 * low,
             EXACT_MARGIN * top,
             EXACT_GRID,
         )

@@ -29,6 +29,8 @@ pub struct Unpaired {
 
 /// Margin above the highest Ritz frequency up to which exact roots are searched.
 const SEARCH_MARGIN: f64 = 1.02;
+/// The search starts at this fraction of the lowest Ritz frequency.
+const LOWEST_FRACTION: f64 = 1e-3;
 
 /// Pair the given Ritz elastic frequencies (ascending, rad/s) with exact roots. Ritz
 /// frequencies are upper bounds, so the first K exact roots lie below the K-th Ritz one: the
@@ -47,14 +49,17 @@ pub fn compare(
         return Err(NoExact::NoElasticMode);
     };
     let omega_max = SEARCH_MARGIN * top;
+    // Ritz values are upper bounds: the first exact root lies below the first Ritz one, and not
+    // a thousand times below it unless the basis is useless for it.
+    let omega_min = LOWEST_FRACTION * ritz[0];
     let mut grid = grid;
-    let mut roots = wing.frequencies(case, coupling, omega_max, grid)?;
+    let mut roots = wing.frequencies_from(case, coupling, omega_min, omega_max, grid)?;
     for _ in 0..refinements {
         if roots.len() >= ritz.len() {
             break;
         }
         grid *= 4;
-        roots = wing.frequencies(case, coupling, omega_max, grid)?;
+        roots = wing.frequencies_from(case, coupling, omega_min, omega_max, grid)?;
     }
     if roots.len() < ritz.len() {
         return Ok(Comparison {

@@ -37,6 +37,8 @@ const UNIFORM_TOLERANCE: f64 = 1e-12;
 /// Eigenvalues of the constraint Gram matrix below this fraction of the largest are free
 /// directions of the root motion (the Gram matrix of unit-norm rows has eigenvalues 0 or O(1)).
 const CONSTRAINT_RANK: f64 = 1e-12;
+/// Points per decade of the logarithmic grid below the equally spaced one.
+const LOW_PER_DECADE: usize = 10;
 /// A bracketed sign change is a root when the determinant there falls at least this many
 /// decades below its values at the bracket's ends; a pole or a jump does not.
 const ROOT_DROP_DECADES: f64 = 6.0;
@@ -300,14 +302,43 @@ impl UniformWing {
         omega_max: f64,
         grid: usize,
     ) -> Result<Vec<f64>, NoExact> {
+        self.frequencies_from(case, coupling, f64::INFINITY, omega_max, grid)
+    }
+
+    /// Exact elastic frequencies (rad/s) in `(omega_min, omega_max]`, ascending: an equally
+    /// spaced grid of `grid` points up to `omega_max`, and below its first point, down to
+    /// `omega_min`, a logarithmic one (a soft field's roots can lie far below a stiff one's).
+    /// `omega_min` should stay well above zero: the rigid-body zeros at ω = 0 leave rounding
+    /// noise just above it.
+    pub fn frequencies_from(
+        &self,
+        case: Case,
+        coupling: Coupling,
+        omega_min: f64,
+        omega_max: f64,
+        grid: usize,
+    ) -> Result<Vec<f64>, NoExact> {
         self.supports(case, coupling)?;
         let grid = grid.max(10);
         let det = |w: f64| self.determinant(w, case, coupling);
         let mut roots = Vec::new();
-        let mut prev_w = omega_max / grid as f64;
+        let first = omega_max / grid as f64;
+        let decades = if omega_min > 0.0 && omega_min < first {
+            (first / omega_min).log10()
+        } else {
+            0.0
+        };
+        let n_low = (decades * LOW_PER_DECADE as f64).ceil() as usize;
+        let below: Vec<f64> = (0..n_low)
+            .map(|j| first * 10f64.powf(-decades * (1.0 - j as f64 / n_low as f64)))
+            .collect();
+        let linear = (1..=grid).map(|i| omega_max * i as f64 / grid as f64);
+        let mut points = below.into_iter().chain(linear);
+        let Some(mut prev_w) = points.next() else {
+            return Ok(roots);
+        };
         let mut prev = det(prev_w);
-        for i in 2..=grid {
-            let w = omega_max * i as f64 / grid as f64;
+        for w in points {
             let d = det(w);
             if d.sign == 0.0 {
                 roots.push(w);

@@ -19,6 +19,11 @@ use std::thread;
 use std::time::{Duration, Instant};
 
 use crate::estimate::{self, Estimates};
+
+/// The workbench computes the reference for the first this many elastic modes (about what the
+/// Modes panel shows; 30 ms instead of 100-300 ms for 24); the modes above are bounded from
+/// them.
+pub const ESTIMATED_MODES: usize = 12;
 use crate::model::Model;
 use crate::solver::{Analysis, Solver};
 use crate::tui::app::Effect;
@@ -73,7 +78,8 @@ fn compute(req: Request) -> Outcome {
                 .solve(&model, &analysis)
                 .map_err(|e| e.to_string())
                 .and_then(|sol| {
-                    estimate::estimate(&model, &sol).map_err(|e| format!("no error estimate: {e}"))
+                    estimate::estimate_first(&model, &sol, ESTIMATED_MODES)
+                        .map_err(|e| format!("no error estimate: {e}"))
                 });
             Outcome::Estimate { generation, result }
         }

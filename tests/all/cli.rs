@@ -659,6 +659,89 @@ fn usage_errors_are_one_line_with_exit_status_2() {
 }
 
 #[test]
+fn the_issue_repros_on_the_command_line() {
+    // A sweep below every root: no roots, exit 0, no NaN.
+    let o = wingmodes(&[
+        "sweep",
+        "models/naca_tn1747_swept.yaml",
+        "--omega-max",
+        "1e-4",
+    ]);
+    let csv = stdout(&o);
+    assert!(
+        !csv.to_lowercase().contains("nan") && !csv.contains("inf"),
+        "{csv}"
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.starts_with("# 0 roots"), "{err}");
+    assert!(err.contains("Sturm count 0, 2 rigid"), "{err}");
+    // A semispan of 1e-300: one line, exit 1, for every command.
+    let text = std::fs::read_to_string(model_path("naca_tn1747_swept.yaml"))
+        .unwrap()
+        .replace("semispan: 200.0", "semispan: 1.0e-300");
+    for cmd in ["solve", "sweep", "verify", "converge"] {
+        fails(
+            &with_stdin(&[cmd, "-"], &text),
+            &["not finite in double precision"],
+        );
+    }
+    // The soft torsion cantilever: 0.25 Hz first, not "rigid".
+    let soft = "name: soft\nsemispan: 1\nstations:\n  - { x: 0, m: 1, me: 0, Im: 1, EI: 1.0e6, GJ: 1 }\n  - { x: 1, m: 1, me: 0, Im: 1, EI: 1.0e6, GJ: 1 }\nanalysis: { case: cantilever }\n";
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout(&with_stdin(&["solve", "-", "--json"], soft))).unwrap();
+    assert_eq!(v["rigid_modes"], 0);
+    let hz: Vec<f64> = hz_of(&v).iter().map(|m| m.0).collect();
+    assert_row(&hz, &[0.25, 0.75, 1.25], 1e-6, "soft cantilever");
+}
+
+#[test]
+fn an_unused_spring_is_a_warning_and_verify_does_not_describe_it() {
+    let text = std::fs::read_to_string(model_path("naca_tn1747_swept.yaml"))
+        .unwrap()
+        .replace(
+            "analysis:",
+            "suspension: { stiffness: 1.0e3, e: 0.0 }\nanalysis:",
+        );
+    // Symmetric: the spring acts, one rigid mode fewer, no warning.
+    let o = with_stdin(&["solve", "-", "--json"], &text);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["rigid_modes"], 1);
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // Antisymmetric: not used, said on stderr and in the JSON.
+    let o = with_stdin(&["solve", "-", "--json", "--case", "antisymmetric"], &text);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("warning: the suspension spring acts in the symmetric case only"),
+        "{err}"
+    );
+    let w = v["warnings"].as_array().unwrap();
+    assert!(w.iter().any(|w| {
+        w.as_str()
+            .unwrap()
+            .contains("not used in the antisymmetric case")
+    }));
+    // verify antisymmetric: the spring is not used, so the exact solution applies and the
+    // spring is not described.
+    let o = with_stdin(&["verify", "-", "--case", "antisymmetric"], &text);
+    let out = stdout(&o);
+    assert!(out.contains("reference: exact"), "{out}");
+    assert!(!out.contains("spring"), "{out}");
+    // verify symmetric: the spring acts, no exact solution: the finite-element reference says
+    // why.
+    let out = stdout(&with_stdin(&["verify", "-"], &text));
+    assert!(out.contains("reference: finite element"), "{out}");
+    assert!(
+        out.contains("suspension spring (it acts in the symmetric case)"),
+        "{out}"
+    );
+}
+
+#[test]
 fn keys_may_start_with_a_hyphen() {
     let out = stdout(&wingmodes(&[
         "render",
@@ -729,4 +812,49 @@ fn special_files_and_deep_nesting_fail_at_once_with_one_line() {
         .arg(binary());
     let o = within(60, cmd);
     fails(&o, &["<stdin>", "more than the 16 MiB"]);
+}
+
+#[test]
+fn every_output_names_its_basis_and_solve_estimates_each_mode() {
+    for (model, basis) in [
+        ("models/naca_tn1747_swept.yaml", "cantilever"),
+        ("models/transport_wing.yaml", "enriched"),
+        ("models/stick_model.yaml", "enriched"),
+    ] {
+        let table = stdout(&wingmodes(&["solve", model]));
+        assert!(table.contains(&format!("{basis} basis")), "{table}");
+        assert!(table.contains("est.error"), "{table}");
+        let v: serde_json::Value =
+            serde_json::from_str(&stdout(&wingmodes(&["solve", model, "--json"]))).unwrap();
+        assert_eq!(v["basis"], basis);
+        for m in v["modes"].as_array().unwrap() {
+            let e = &m["error_estimate"];
+            if m["rigid"] == true {
+                assert!(e.is_null());
+            } else {
+                let e = e.as_f64().unwrap_or_else(|| panic!("{model}: {m}"));
+                assert!(e >= 0.0 && e.is_finite());
+            }
+        }
+        for cmd in ["verify", "converge"] {
+            let v: serde_json::Value =
+                serde_json::from_str(&stdout(&wingmodes(&[cmd, model, "--json"]))).unwrap();
+            assert_eq!(v["basis"], basis, "{cmd} {model}");
+        }
+        let err = String::from_utf8_lossy(&wingmodes(&["sweep", model]).stderr).to_string();
+        assert!(err.contains(&format!("{basis} basis")), "{err}");
+    }
+    // --basis overrides the default.
+    let v: serde_json::Value = serde_json::from_str(&stdout(&wingmodes(&[
+        "solve",
+        "models/transport_wing.yaml",
+        "--json",
+        "--basis",
+        "cantilever",
+    ])))
+    .unwrap();
+    assert_eq!(v["basis"], "cantilever");
+    let o = wingmodes(&["solve", "models/transport_wing.yaml", "--basis", "spline"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("expected cantilever or enriched"));
 }

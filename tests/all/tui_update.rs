@@ -338,3 +338,54 @@ fn a_model_that_cannot_be_solved_keeps_the_last_good_solution() {
     press(&mut a, "u");
     assert!(a.solve_error().is_none());
 }
+
+#[test]
+fn estimates_arrive_from_the_background_and_are_marked_while_stale() {
+    use std::time::Duration;
+    use wingmodes::tui::render::{buffer_text, frame};
+    let wait = Duration::from_secs(60);
+    let mut a = app();
+    a.set_color(false);
+    a.wait_background(wait);
+    assert!(!a.background_pending());
+    let (est, current) = a.estimates().expect("estimates after the first solve");
+    assert!(current);
+    let first = est
+        .as_ref()
+        .unwrap()
+        .error(2)
+        .expect("mode 3 has an estimate");
+    assert!(
+        first > 0.0 && first < 1e-7,
+        "N = M = 12 on the paper airplane: {first:e}"
+    );
+    // An edit: the previous estimates stay on screen, marked, until the new ones arrive.
+    press(&mut a, "lllll+");
+    let (_, current) = a.estimates().unwrap();
+    if a.background_pending() {
+        assert!(!current);
+        let text = buffer_text(&frame(&a, 120, 40));
+        assert!(text.contains("~"), "{text}");
+    }
+    a.wait_background(wait);
+    let (est, current) = a.estimates().unwrap();
+    assert!(current && est.is_ok());
+    assert!(!buffer_text(&frame(&a, 120, 40)).contains('~'));
+    // The basis key: the transport wing defaults to enriched; e switches, and back.
+    let mut t = App::new(
+        Model::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/models/transport_wing.yaml"
+        )))
+        .unwrap(),
+        None,
+        "transport_wing.yaml".into(),
+    );
+    assert_eq!(t.analysis().basis, wingmodes::model::BasisKind::Enriched);
+    press(&mut t, "e");
+    assert_eq!(t.analysis().basis, wingmodes::model::BasisKind::Cantilever);
+    assert!(t.modified(), "a changed basis is saved with the analysis");
+    press(&mut t, "u");
+    assert_eq!(t.analysis().basis, wingmodes::model::BasisKind::Enriched);
+    assert!(!t.modified());
+}
