@@ -91,6 +91,32 @@ fn benches(c: &mut Criterion) {
         b.iter(|| determinant::sweep(black_box(sol.pencil()), wmax, 1000, Method::Tridiagonal))
     });
 
+    // The enriched basis: the transport wing (engine, kinks at every station) at N = M = 16 and
+    // the stick model at its own N = M = 8. "cold" builds and samples the basis, as after an
+    // edit of EI or GJ (which reshapes every static response); "warm" reuses it.
+    for (name, file, n) in [
+        ("f_transport_enriched_n16", "transport_wing.yaml", 16),
+        ("g_stick_enriched_n8", "stick_model.yaml", 8),
+    ] {
+        let m = Model::load(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../models")
+                .join(file),
+        )
+        .expect("shipped model");
+        let a = Analysis {
+            basis: wingmodes::model::BasisKind::Enriched,
+            ..analysis(n)
+        };
+        c.bench_function(&format!("{name}_cold"), |b| {
+            b.iter(|| Solver::new().solve(black_box(&m), &a).unwrap())
+        });
+        let mut warm = Solver::new();
+        c.bench_function(&format!("{name}_warm"), |b| {
+            b.iter(|| warm.solve(black_box(&m), &a).unwrap())
+        });
+    }
+
     let a = Analysis::from_model(&paper);
     c.bench_function("e_verify_paper_airplane", |b| {
         b.iter(|| {

@@ -106,6 +106,50 @@ impl Sampled {
         }
     }
 
+    /// `basis` sampled on `prev`'s rule, where `prev` sampled a basis with the same cantilever
+    /// functions: their columns (and the rigid ones) are copied, only the enrichment's are
+    /// computed, as after an edit of EI or GJ that reshapes the static responses alone.
+    pub fn reusing(prev: &Sampled, basis: &Basis) -> Sampled {
+        let (n, m) = basis.cantilever_counts();
+        let layout = Layout {
+            n_bending: basis.n_bending(),
+            n_torsion: basis.n_torsion(),
+        };
+        let np = prev.rule.len();
+        let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+        let (keep_d, keep_t) = (n + 2, m + 1);
+        let copy = |src: &DMatrix<f64>, cols: usize, keep: usize| {
+            let mut out = DMatrix::zeros(np, cols);
+            out.columns_mut(0, keep).copy_from(&src.columns(0, keep));
+            out
+        };
+        let mut y = copy(&prev.y, nd, keep_d);
+        let mut y_d2 = copy(&prev.y_d2, nd, keep_d);
+        let mut phi = copy(&prev.phi, nt, keep_t);
+        let mut phi_d1 = copy(&prev.phi_d1, nt, keep_t);
+        let mut yr = vec![Jet::default(); nd - keep_d];
+        let mut pr = vec![Jet::default(); nt - keep_t];
+        for (p, &xi) in prev.rule.points().iter().enumerate() {
+            basis.added_rows(xi, &mut yr, &mut pr);
+            for (i, j) in yr.iter().enumerate() {
+                y[(p, keep_d + i)] = j.v;
+                y_d2[(p, keep_d + i)] = j.d2;
+            }
+            for (i, j) in pr.iter().enumerate() {
+                phi[(p, keep_t + i)] = j.v;
+                phi_d1[(p, keep_t + i)] = j.d1;
+            }
+        }
+        Sampled {
+            rule: prev.rule.clone(),
+            layout,
+            y,
+            y_d2,
+            phi,
+            phi_d1,
+        }
+    }
+
     /// The quadrature rule the basis was sampled on.
     pub fn rule(&self) -> &Rule {
         &self.rule

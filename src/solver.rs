@@ -293,10 +293,18 @@ impl Solver {
             }
         };
         if let Some((b, s)) = &self.sampled
-            && Arc::ptr_eq(b, basis)
             && s.rule().fits(&panels)
         {
-            return s.clone();
+            if Arc::ptr_eq(b, basis) {
+                return s.clone();
+            }
+            // The same cantilever functions on the same panels: only the static responses
+            // were reshaped (an edit of EI or GJ).
+            if b.kind() == basis.kind() && b.cantilever_counts() == basis.cantilever_counts() {
+                let s = Arc::new(Sampled::reusing(s, basis));
+                self.sampled = Some((basis.clone(), s.clone()));
+                return s;
+            }
         }
         let s = Arc::new(Sampled::new(basis, Rule::from_panels(panels)));
         self.sampled = Some((basis.clone(), s.clone()));

@@ -244,42 +244,37 @@ impl Profile {
     pub fn nodes(&self) -> impl Iterator<Item = f64> + '_ {
         self.pieces.iter().flat_map(|p| [p.a, p.b])
     }
-
-    /// The outboard end of the loaded span.
-    fn end(&self) -> f64 {
-        self.pieces.iter().map(|p| p.b).fold(0.0, f64::max)
-    }
 }
 
-impl InverseMoments {
-    /// `∫_lo^hi s^k / P(s) ds`, k = 0, 1, 2, summed interval by interval from local integrals
-    /// (so a short piece far from the root loses no digits to the cumulative values).
-    pub fn between(&self, lo: f64, hi: f64) -> [f64; 3] {
-        let mut out = [0.0; 3];
-        if hi <= lo || self.start.is_empty() {
-            return out;
-        }
-        let first = self.locate(lo);
-        for i in first..self.start.len() {
-            let a = self.start[i];
-            if a >= hi {
-                break;
-            }
-            let (u0, u1) = ((lo - a).max(0.0), (hi - a).min(self.len[i]));
-            if u1 <= u0 {
-                continue;
-            }
-            let w1 = self.within(i, u1);
-            let w0 = if u0 > 0.0 {
-                self.within(i, u0)
-            } else {
-                [0.0; 3]
-            };
-            for k in 0..3 {
-                out[k] += w1[k] - w0[k];
-            }
-        }
-        out
+/// `F_k` at a piece's ends, kept with the piece: a function then needs `F_k(ξ)` only once per
+/// point, however many pieces (and functions) share it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ends {
+    piece: Piece,
+    fa: [f64; 3],
+    fb: [f64; 3],
+}
+
+fn ends(p: &InverseMoments, profile: &Profile) -> Vec<Ends> {
+    profile
+        .pieces
+        .iter()
+        .map(|&piece| Ends {
+            piece,
+            fa: p.at(piece.a),
+            fb: p.at(piece.b),
+        })
+        .collect()
+}
+
+/// `∫_a^{min(ξ, b)} s^k / P` for a piece, from `F_k(ξ)`: `F(min(ξ, b)) − F(a)`, zero inboard.
+fn swept(e: &Ends, xi: f64, f_xi: &[f64; 3]) -> Option<[f64; 3]> {
+    if xi <= e.piece.a {
+        None
+    } else if xi >= e.piece.b {
+        Some(std::array::from_fn(|k| e.fb[k] - e.fa[k]))
+    } else {
+        Some(std::array::from_fn(|k| f_xi[k] - e.fa[k]))
     }
 }
 
@@ -291,6 +286,7 @@ impl InverseMoments {
 pub struct StaticBending {
     ei: InverseMoments,
     profile: Profile,
+    ends: Vec<Ends>,
     scale: f64,
     label: String,
 }
@@ -298,13 +294,16 @@ pub struct StaticBending {
 impl StaticBending {
     /// Under the profile `w` (labelled `label` in tables).
     pub fn new(ei: InverseMoments, profile: Profile, label: String) -> StaticBending {
+        let ends = ends(&ei, &profile);
         let mut f = StaticBending {
             ei,
             profile,
+            ends,
             scale: 1.0,
             label,
         };
-        f.scale = 1.0 / f.unscaled(1.0).v;
+        let (f1, p1) = (f.ei.at(1.0), f.ei.value(1.0));
+        f.scale = 1.0 / f.unscaled(1.0, &f1, p1).v;
         f
     }
 
@@ -318,33 +317,37 @@ impl StaticBending {
         StaticBending::new(ei, Profile::moment(xe), format!("moment@{}", num(xe)))
     }
 
-    fn unscaled(&self, xi: f64) -> Jet {
+    fn unscaled(&self, xi: f64, f_xi: &[f64; 3], ei_xi: f64) -> Jet {
         let (mut d1, mut mom) = (0.0, 0.0);
-        for p in &self.profile.pieces {
-            let u = xi.min(p.b);
-            if u > p.a {
-                let d = self.ei.between(p.a, u);
-                d1 += p.c0 * d[0] + p.c1 * d[1];
-                mom += p.c0 * d[1] + p.c1 * d[2];
+        for e in &self.ends {
+            if let Some(d) = swept(e, xi, f_xi) {
+                d1 += e.piece.c0 * d[0] + e.piece.c1 * d[1];
+                mom += e.piece.c0 * d[1] + e.piece.c1 * d[2];
             }
         }
         let (w, _) = self.profile.at(xi);
         Jet {
             v: xi * d1 - mom,
             d1,
-            d2: if w == 0.0 { 0.0 } else { w / self.ei.value(xi) },
+            d2: if w == 0.0 { 0.0 } else { w / ei_xi },
+        }
+    }
+
+    /// The value at ξ given `F_k(ξ)` and `EI(ξ)` of this function's stiffness (what
+    /// [`ShapeFunction::eval`] computes first): for evaluating many functions at one point.
+    pub fn eval_with(&self, xi: f64, f_xi: &[f64; 3], ei_xi: f64) -> Jet {
+        let j = self.unscaled(xi, f_xi, ei_xi);
+        Jet {
+            v: j.v * self.scale,
+            d1: j.d1 * self.scale,
+            d2: j.d2 * self.scale,
         }
     }
 }
 
 impl ShapeFunction for StaticBending {
     fn eval(&self, xi: f64) -> Jet {
-        let j = self.unscaled(xi);
-        Jet {
-            v: j.v * self.scale,
-            d1: j.d1 * self.scale,
-            d2: j.d2 * self.scale,
-        }
+        self.eval_with(xi, &self.ei.at(xi), self.ei.value(xi))
     }
 
     fn wavenumber(&self) -> f64 {
@@ -362,6 +365,7 @@ impl ShapeFunction for StaticBending {
 pub struct StaticTwist {
     gj: InverseMoments,
     profile: Profile,
+    ends: Vec<Ends>,
     scale: f64,
     label: String,
 }
@@ -369,13 +373,16 @@ pub struct StaticTwist {
 impl StaticTwist {
     /// Under the profile `w` (labelled `label` in tables).
     pub fn new(gj: InverseMoments, profile: Profile, label: String) -> StaticTwist {
+        let ends = ends(&gj, &profile);
         let mut f = StaticTwist {
             gj,
             profile,
+            ends,
             scale: 1.0,
             label,
         };
-        f.scale = 1.0 / f.unscaled(f.profile.end().max(1.0)).v;
+        let g1 = (f.gj.at(1.0), f.gj.value(1.0), f.gj.slope(1.0));
+        f.scale = 1.0 / f.unscaled(1.0, &g1.0, g1.1, g1.2).v;
         f
     }
 
@@ -389,13 +396,11 @@ impl StaticTwist {
         StaticTwist::new(gj, Profile::force(xe), format!("distributed@{}", num(xe)))
     }
 
-    fn unscaled(&self, xi: f64) -> Jet {
+    fn unscaled(&self, xi: f64, f_xi: &[f64; 3], gj_xi: f64, slope: f64) -> Jet {
         let mut v = 0.0;
-        for p in &self.profile.pieces {
-            let u = xi.min(p.b);
-            if u > p.a {
-                let d = self.gj.between(p.a, u);
-                v += p.c0 * d[0] + p.c1 * d[1];
+        for e in &self.ends {
+            if let Some(d) = swept(e, xi, f_xi) {
+                v += e.piece.c0 * d[0] + e.piece.c1 * d[1];
             }
         }
         let (w, dw) = self.profile.at(xi);
@@ -406,23 +411,28 @@ impl StaticTwist {
                 d2: 0.0,
             };
         }
-        let g = self.gj.value(xi);
         Jet {
             v,
-            d1: w / g,
-            d2: (dw * g - w * self.gj.slope(xi)) / (g * g),
+            d1: w / gj_xi,
+            d2: (dw * gj_xi - w * slope) / (gj_xi * gj_xi),
+        }
+    }
+
+    /// The value at ξ given `F_k(ξ)`, `GJ(ξ)` and `GJ'(ξ)` of this function's stiffness: for
+    /// evaluating many functions at one point.
+    pub fn eval_with(&self, xi: f64, f_xi: &[f64; 3], gj_xi: f64, slope: f64) -> Jet {
+        let j = self.unscaled(xi, f_xi, gj_xi, slope);
+        Jet {
+            v: j.v * self.scale,
+            d1: j.d1 * self.scale,
+            d2: j.d2 * self.scale,
         }
     }
 }
 
 impl ShapeFunction for StaticTwist {
     fn eval(&self, xi: f64) -> Jet {
-        let j = self.unscaled(xi);
-        Jet {
-            v: j.v * self.scale,
-            d1: j.d1 * self.scale,
-            d2: j.d2 * self.scale,
-        }
+        self.eval_with(xi, &self.gj.at(xi), self.gj.value(xi), self.gj.slope(xi))
     }
 
     fn wavenumber(&self) -> f64 {
@@ -431,6 +441,40 @@ impl ShapeFunction for StaticTwist {
 
     fn label(&self) -> String {
         self.label.clone()
+    }
+}
+
+/// The enrichment functions of a basis with the stiffnesses they share, so that a row of them
+/// at one point computes `F_k(ξ)`, `EI(ξ)` and `GJ(ξ)` once.
+#[derive(Debug, Clone)]
+pub struct Added {
+    ei: InverseMoments,
+    gj: InverseMoments,
+    pub bending: Vec<StaticBending>,
+    pub twist: Vec<StaticTwist>,
+}
+
+impl Added {
+    /// The bending functions' values at ξ, into `out` (one per function).
+    pub fn bending_row(&self, xi: f64, out: &mut [Jet]) {
+        if self.bending.is_empty() {
+            return;
+        }
+        let (f, p) = (self.ei.at(xi), self.ei.value(xi));
+        for (o, g) in out.iter_mut().zip(&self.bending) {
+            *o = g.eval_with(xi, &f, p);
+        }
+    }
+
+    /// The twist functions' values at ξ, into `out`.
+    pub fn twist_row(&self, xi: f64, out: &mut [Jet]) {
+        if self.twist.is_empty() {
+            return;
+        }
+        let (f, p, s) = (self.gj.at(xi), self.gj.value(xi), self.gj.slope(xi));
+        for (o, t) in out.iter_mut().zip(&self.twist) {
+            *o = t.eval_with(xi, &f, p, s);
+        }
     }
 }
 
@@ -454,9 +498,6 @@ fn boxes(nodes: &[f64]) -> Vec<Profile> {
     t.extend(nodes.iter().copied().filter(|&x| x > 0.0));
     t.windows(2).map(|w| Profile::boxed(w[0], w[1])).collect()
 }
-
-/// A list of shape functions.
-pub type Functions = Vec<Box<dyn ShapeFunction>>;
 
 /// Slopes of a property on either side of a station that differ by less than this (relative)
 /// are equal: rounding in the difference quotients, not a kink.
@@ -580,10 +621,7 @@ impl Enrichment {
     /// boxes between consecutive nodes; likewise for the twist. Each truncated power is a sum of
     /// the hats and each step a sum of the boxes, so the span is the same, while the Gram
     /// matrices stay near diagonal instead of degrading like a power of the node spacing.
-    pub fn functions(&self) -> (Functions, Functions) {
-        if self.is_empty() {
-            return (Vec::new(), Vec::new());
-        }
+    pub fn functions(&self) -> Added {
         let x: Vec<f64> = self.stations.iter().map(|s| s[0]).collect();
         let ei: Vec<f64> = self.stations.iter().map(|s| s[1]).collect();
         let gj: Vec<f64> = self.stations.iter().map(|s| s[2]).collect();
@@ -597,25 +635,32 @@ impl Enrichment {
             );
             format!("{kind}[{}..{}]", num(lo), num(hi))
         };
-        let mut bending: Vec<Box<dyn ShapeFunction>> = Vec::new();
+        let mut added = Added {
+            ei: ei.clone(),
+            gj: gj.clone(),
+            bending: Vec::new(),
+            twist: Vec::new(),
+        };
+        if self.is_empty() {
+            return added;
+        }
         for p in hats(&self.force) {
             let l = label("force", &p);
-            bending.push(Box::new(StaticBending::new(ei.clone(), p, l)));
+            added.bending.push(StaticBending::new(ei.clone(), p, l));
         }
         for p in boxes(&self.moment) {
             let l = label("moment", &p);
-            bending.push(Box::new(StaticBending::new(ei.clone(), p, l)));
+            added.bending.push(StaticBending::new(ei.clone(), p, l));
         }
-        let mut torsion: Vec<Box<dyn ShapeFunction>> = Vec::new();
         for p in boxes(&self.torque) {
             let l = label("torque", &p);
-            torsion.push(Box::new(StaticTwist::new(gj.clone(), p, l)));
+            added.twist.push(StaticTwist::new(gj.clone(), p, l));
         }
         for p in hats(&self.distributed) {
             let l = label("distributed", &p);
-            torsion.push(Box::new(StaticTwist::new(gj.clone(), p, l)));
+            added.twist.push(StaticTwist::new(gj.clone(), p, l));
         }
-        (bending, torsion)
+        added
     }
 }
 

@@ -10,7 +10,7 @@ pub mod enrichment;
 
 use std::f64::consts::PI;
 
-pub use enrichment::Enrichment;
+pub use enrichment::{Added, Enrichment};
 
 use crate::error::BasisError;
 use crate::model::BasisKind;
@@ -178,6 +178,8 @@ pub struct Basis {
     kind: BasisKind,
     /// The enrichment the functions after the cantilever ones came from (empty otherwise).
     enrichment: Enrichment,
+    /// Its functions, after the ones above in each field, evaluated together at each point.
+    added: Option<Added>,
     /// Cantilever bending and torsion modes among the functions (they come first).
     cantilever: (usize, usize),
 }
@@ -204,6 +206,7 @@ impl Basis {
                 .collect(),
             kind: BasisKind::Cantilever,
             enrichment: Enrichment::default(),
+            added: None,
             cantilever: (n, m),
         }
     }
@@ -214,9 +217,7 @@ impl Basis {
     /// functions. Adding cantilever modes only adds functions, so the bases are nested.
     pub fn enriched(n: usize, m: usize, enrichment: &Enrichment) -> Basis {
         let mut b = Basis::cantilever(n, m);
-        let (bend, twist) = enrichment.functions();
-        b.bending.extend(bend);
-        b.torsion.extend(twist);
+        b.added = (!enrichment.is_empty()).then(|| enrichment.functions());
         b.kind = BasisKind::Enriched;
         b.enrichment = enrichment.clone();
         b
@@ -258,33 +259,63 @@ impl Basis {
             torsion,
             kind: BasisKind::Cantilever,
             enrichment: Enrichment::default(),
+            added: None,
             cantilever: (0, 0),
         })
     }
 
+    /// Number of elastic bending functions (cantilever, then enrichment).
     pub fn n_bending(&self) -> usize {
-        self.bending.len()
+        self.bending.len() + self.added.as_ref().map_or(0, |a| a.bending.len())
     }
 
+    /// Number of elastic twist functions.
     pub fn n_torsion(&self) -> usize {
-        self.torsion.len()
+        self.torsion.len() + self.added.as_ref().map_or(0, |a| a.twist.len())
     }
 
-    pub fn bending(&self) -> &[Box<dyn ShapeFunction>] {
-        &self.bending
+    /// The labels of the elastic bending functions, in coordinate order ("y3", "force[0..0.34]").
+    pub fn bending_labels(&self) -> Vec<String> {
+        let added = self
+            .added
+            .iter()
+            .flat_map(|a| a.bending.iter().map(|f| f.label()));
+        self.bending
+            .iter()
+            .map(|f| f.label())
+            .chain(added)
+            .collect()
     }
 
-    pub fn torsion(&self) -> &[Box<dyn ShapeFunction>] {
-        &self.torsion
+    /// The labels of the elastic twist functions, in coordinate order.
+    pub fn torsion_labels(&self) -> Vec<String> {
+        let added = self
+            .added
+            .iter()
+            .flat_map(|a| a.twist.iter().map(|f| f.label()));
+        self.torsion
+            .iter()
+            .map(|f| f.label())
+            .chain(added)
+            .collect()
     }
 
-    /// Highest wavenumber of any function (at least 1, for the rigid terms).
+    /// Highest wavenumber of any function (at least 1, for the rigid terms); the static
+    /// responses are slowly varying between their kinks, where the rule breaks.
     pub fn max_wavenumber(&self) -> f64 {
         self.bending
             .iter()
             .chain(self.torsion.iter())
             .map(|f| f.wavenumber())
             .fold(1.0, f64::max)
+    }
+
+    /// The enrichment functions alone at ξ: bending into `bending`, twist into `twist`.
+    pub fn added_rows(&self, xi: f64, bending: &mut [Jet], twist: &mut [Jet]) {
+        if let Some(a) = &self.added {
+            a.bending_row(xi, bending);
+            a.twist_row(xi, twist);
+        }
     }
 
     /// Deflection shapes `Y = (1, ξ, y_1..y_N)` at ξ, written into `out` (length N + 2).
@@ -299,8 +330,12 @@ impl Basis {
             d1: 1.0,
             d2: 0.0,
         };
+        let nb = self.bending.len();
         for (o, f) in out[2..].iter_mut().zip(&self.bending) {
             *o = f.eval(xi);
+        }
+        if let Some(a) = &self.added {
+            a.bending_row(xi, &mut out[2 + nb..]);
         }
     }
 
@@ -311,8 +346,12 @@ impl Basis {
             d1: 0.0,
             d2: 0.0,
         };
+        let nt = self.torsion.len();
         for (o, f) in out[1..].iter_mut().zip(&self.torsion) {
             *o = f.eval(xi);
+        }
+        if let Some(a) = &self.added {
+            a.twist_row(xi, &mut out[1 + nt..]);
         }
     }
 }

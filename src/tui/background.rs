@@ -9,12 +9,17 @@
 //! there is no waker, and whoever needs the outcome waits for it ([`Background::wait`];
 //! `render` does, so its frames are deterministic).
 //!
-//! The worker takes the newest request and drops older ones still queued (only the current
-//! model matters), so a burst of keys costs one computation, not one per key. The app keeps
-//! showing the previous outcome, marked as updating, until the current generation's arrives.
+//! The worker waits until no new request has come for [`QUIET`] and then takes the newest,
+//! dropping the older ones (only the current model matters): a burst of keys costs one
+//! computation, after it, not one per key, and the keys of the burst do not share the
+//! processor with it. The app keeps showing the previous outcome, marked as updating, until
+//! the current generation's arrives.
 
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, TryRecvError, channel};
 use std::sync::{Arc, Mutex};
+
+/// How long the requests must stop before the worker starts on the newest.
+pub const QUIET: Duration = Duration::from_millis(80);
 use std::thread;
 use std::time::{Duration, Instant};
 
@@ -120,12 +125,12 @@ impl Background {
         let shared = waker.clone();
         thread::spawn(move || {
             while let Ok(mut req) = requests.recv() {
-                // Only the newest request matters.
+                // Only the newest request matters, once the requests have stopped.
                 loop {
-                    match requests.try_recv() {
+                    match requests.recv_timeout(QUIET) {
                         Ok(newer) => req = newer,
-                        Err(TryRecvError::Empty) => break,
-                        Err(TryRecvError::Disconnected) => return,
+                        Err(RecvTimeoutError::Timeout) => break,
+                        Err(RecvTimeoutError::Disconnected) => return,
                     }
                 }
                 if outcomes.send(compute(req)).is_err() {
