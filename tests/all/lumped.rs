@@ -192,3 +192,44 @@ fn a_rigid_motion_without_mass_is_refused_by_name() {
         assert!(s.modes().iter().all(|m| m.content() == "bending"));
     }
 }
+
+#[test]
+fn the_enriched_basis_gives_the_flexibility_solution_exactly() {
+    // All the mass is in the three lumps: the static responses at them span the exact modes.
+    let model = stick();
+    let (want_b, want_t) = (
+        flexibility_frequencies(true),
+        flexibility_frequencies(false),
+    );
+    for n in [1, 4, 12] {
+        let a = Analysis {
+            case: Case::Cantilever,
+            coupling: Coupling::Coupled,
+            bending_modes: n,
+            torsion_modes: n,
+            basis: wingmodes::model::BasisKind::Enriched,
+        };
+        let s = solve(&model, &a).unwrap();
+        assert_eq!(s.modes().len(), 6, "N = M = {n}");
+        let mut b: Vec<f64> = s
+            .modes()
+            .iter()
+            .filter(|m| m.content() == "bending")
+            .map(|m| m.omega)
+            .collect();
+        let mut t: Vec<f64> = s
+            .modes()
+            .iter()
+            .filter(|m| m.content() == "torsion")
+            .map(|m| m.omega)
+            .collect();
+        b.sort_by(f64::total_cmp);
+        t.sort_by(f64::total_cmp);
+        for (got, want) in b.iter().zip(&want_b).chain(t.iter().zip(&want_t)) {
+            assert!(
+                (got - want).abs() <= 1e-10 * want,
+                "N = M = {n}: {got} vs {want}"
+            );
+        }
+    }
+}
