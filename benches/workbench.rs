@@ -1,7 +1,8 @@
 //! Key-to-frame time of the workbench: one edit (update + re-solve + determinant sweep) and a
 //! full draw into a 120×40 buffer, on each shipped model at its own N and M (the paper's
-//! airplane with the cantilever basis; the transport wing and the stick model with the
-//! enriched one, editing EI, which reshapes every static response and so re-samples the basis).
+//! airplane and the Goland wing with the cantilever basis; the transport wing and the stick
+//! model with the enriched one, editing EI, which reshapes every static response and so
+//! re-samples the basis).
 //! The error estimates run on the background worker and are not part of the key path.
 //! Target: ≤ 2 ms median.
 
@@ -47,6 +48,7 @@ fn key_to_frame(c: &mut Criterion) {
     bench_model(c, "paper", Model::embedded_example(), 0);
     bench_model(c, "transport", shipped("transport_wing.yaml"), 3);
     bench_model(c, "stick", shipped("stick_model.yaml"), 3);
+    bench_model(c, "goland", shipped("goland_wing.yaml"), 3);
     let app = App::new(Model::embedded_example(), None, "paper".into());
     let mut terminal = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
     c.bench_function("redraw_only_paper_120x40", |b| {
