@@ -57,6 +57,8 @@ pub enum Action {
     DiscardRecovery,
     Help,
     ToggleUnits,
+    /// The flutter panel (V-g, V-f) in place of the determinant chart, or back.
+    ToggleFlutter,
     /// Line editing in the open text prompt.
     Input(InputRequest),
     Accept,

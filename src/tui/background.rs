@@ -9,28 +9,37 @@
 //! there is no waker, and whoever needs the outcome waits for it ([`Background::wait`];
 //! `render` does, so its frames are deterministic).
 //!
-//! The worker waits until no new request has come for [`QUIET`] and then takes the newest,
-//! dropping the older ones (only the current model matters): a burst of keys costs one
-//! computation, after it, not one per key, and the keys of the burst do not share the
-//! processor with it. The app keeps showing the previous outcome, marked as updating, until
-//! the current generation's arrives.
+//! The worker keeps the newest request of each kind and starts on one once no request of its
+//! kind has come for that kind's quiet time ([`Kind::quiet`]), dropping the older ones (only
+//! the current model matters): a burst of keys costs one computation of each kind, after it,
+//! not one per key, and the keys of the burst do not share the processor with it. The kinds
+//! are independent: a new flutter request does not drop the pending estimate, and the
+//! flutter analysis (short, and what the status line shows) goes first when both are due. The
+//! app keeps showing the previous outcome, marked as updating, until the current generation's
+//! arrives.
 
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, TryRecvError, channel};
 use std::sync::{Arc, Mutex};
 
-/// How long the requests must stop before the worker starts on the newest.
+/// How long the requests for the error estimates must stop before the worker starts on the
+/// newest.
 pub const QUIET: Duration = Duration::from_millis(80);
+/// The same for the flutter analysis: shorter, so that the flutter panel is current within
+/// 100 ms of an edit (quiet time + solve + 10-40 ms of analysis), and still longer than a
+/// held key's repeat interval (about 30 ms), so a held key does not start one per repeat.
+pub const FLUTTER_QUIET: Duration = Duration::from_millis(40);
 use std::thread;
 use std::time::{Duration, Instant};
 
 use crate::estimate::{self, Estimates};
+use crate::flutter::{self, FlutterAnalysis};
 
 /// The workbench computes the reference for the first this many elastic modes (about what the
 /// Modes panel shows; 30 ms instead of 100-300 ms for 24); the modes above are bounded from
 /// them.
 pub const ESTIMATED_MODES: usize = 12;
 use crate::model::Model;
-use crate::solver::{Analysis, Solver};
+use crate::solver::{Analysis, Solution, Solver};
 use crate::tui::app::Effect;
 use crate::tui::event::Waker;
 
@@ -43,12 +52,65 @@ pub enum Request {
         model: Box<Model>,
         analysis: Analysis,
     },
+    /// The flutter analysis of the model on its solved modes (the solution on screen).
+    Flutter {
+        generation: u64,
+        model: Box<Model>,
+        solution: Box<Solution>,
+    },
+    /// The same for the baseline (`b` while the current analysis was still pending): its own
+    /// slot, so that the edits after it do not drop it, and no quiet time.
+    FlutterBaseline {
+        generation: u64,
+        model: Box<Model>,
+        solution: Box<Solution>,
+    },
+}
+
+/// The kinds of job: each has its own newest request, quiet time and pending generation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Estimate,
+    Flutter,
+    FlutterBaseline,
+}
+
+impl Kind {
+    /// Every kind, in the order the worker takes due jobs (the quick one first).
+    pub const ALL: [Kind; 3] = [Kind::FlutterBaseline, Kind::Flutter, Kind::Estimate];
+
+    fn index(self) -> usize {
+        match self {
+            Kind::Estimate => 0,
+            Kind::Flutter => 1,
+            Kind::FlutterBaseline => 2,
+        }
+    }
+
+    /// How long the requests of this kind must stop before the worker starts on the newest.
+    pub fn quiet(self) -> Duration {
+        match self {
+            Kind::Estimate => QUIET,
+            Kind::Flutter => FLUTTER_QUIET,
+            Kind::FlutterBaseline => Duration::ZERO,
+        }
+    }
 }
 
 impl Request {
     fn generation(&self) -> u64 {
         match self {
-            Request::Estimate { generation, .. } => *generation,
+            Request::Estimate { generation, .. }
+            | Request::Flutter { generation, .. }
+            | Request::FlutterBaseline { generation, .. } => *generation,
+        }
+    }
+
+    pub fn kind(&self) -> Kind {
+        match self {
+            Request::Estimate { .. } => Kind::Estimate,
+            Request::Flutter { .. } => Kind::Flutter,
+            Request::FlutterBaseline { .. } => Kind::FlutterBaseline,
         }
     }
 }
@@ -61,12 +123,31 @@ pub enum Outcome {
         generation: u64,
         result: Result<Estimates, String>,
     },
+    /// The flutter analysis, or the one-line reason there is none (`baseline`: the answer to
+    /// a [`Request::FlutterBaseline`]).
+    Flutter {
+        generation: u64,
+        baseline: bool,
+        result: Result<Box<FlutterAnalysis>, String>,
+    },
 }
 
 impl Outcome {
     pub fn generation(&self) -> u64 {
         match self {
-            Outcome::Estimate { generation, .. } => *generation,
+            Outcome::Estimate { generation, .. } | Outcome::Flutter { generation, .. } => {
+                *generation
+            }
+        }
+    }
+
+    pub fn kind(&self) -> Kind {
+        match self {
+            Outcome::Estimate { .. } => Kind::Estimate,
+            Outcome::Flutter {
+                baseline: false, ..
+            } => Kind::Flutter,
+            Outcome::Flutter { baseline: true, .. } => Kind::FlutterBaseline,
         }
     }
 }
@@ -88,6 +169,99 @@ fn compute(req: Request) -> Outcome {
                 });
             Outcome::Estimate { generation, result }
         }
+        Request::Flutter {
+            generation,
+            model,
+            solution,
+        } => Outcome::Flutter {
+            generation,
+            baseline: false,
+            result: analyze(&model, &solution),
+        },
+        Request::FlutterBaseline {
+            generation,
+            model,
+            solution,
+        } => Outcome::Flutter {
+            generation,
+            baseline: true,
+            result: analyze(&model, &solution),
+        },
+    }
+}
+
+fn analyze(model: &Model, solution: &Solution) -> Result<Box<FlutterAnalysis>, String> {
+    flutter::analyze(model, solution)
+        .map(Box::new)
+        .map_err(|e| e.to_string())
+}
+
+/// The worker: the newest request of each kind and when it came; runs each once its kind has
+/// been quiet long enough, until the request channel closes.
+fn work(requests: Receiver<Request>, outcomes: Sender<Outcome>, shared: Arc<Mutex<Option<Waker>>>) {
+    let mut newest: [Option<(Request, Instant)>; 3] = [None, None, None];
+    loop {
+        // Whatever came meanwhile (during a job) replaces the older requests first.
+        loop {
+            match requests.try_recv() {
+                Ok(r) => {
+                    let k = r.kind().index();
+                    newest[k] = Some((r, Instant::now()));
+                }
+                Err(TryRecvError::Empty) => break,
+                Err(TryRecvError::Disconnected) => return,
+            }
+        }
+        // The first job due, if any is.
+        let now = Instant::now();
+        let due = Kind::ALL.into_iter().find(|k| {
+            newest[k.index()]
+                .as_ref()
+                .is_some_and(|(_, at)| now >= *at + k.quiet())
+        });
+        if let Some(k) = due {
+            let Some((req, _)) = newest[k.index()].take() else {
+                continue;
+            };
+            if outcomes.send(compute(req)).is_err() {
+                return;
+            }
+            // After the send: a waker set meanwhile either sees it here, or the app takes
+            // the outcome when it sets the waker (`App::set_waker` polls).
+            let wake = shared
+                .lock()
+                .map(|w| w.clone())
+                .unwrap_or_else(|e| e.into_inner().clone());
+            if let Some(w) = wake {
+                // The loop takes the outcome on its own thread and redraws.
+                w.wake(|app| {
+                    app.receive_background();
+                    Effect::None
+                });
+            }
+            continue;
+        }
+        // Wait for a request, until the next job falls due (forever when none is waiting).
+        let next_due = Kind::ALL
+            .into_iter()
+            .filter_map(|k| newest[k.index()].as_ref().map(|(_, at)| *at + k.quiet()))
+            .min();
+        let got = match next_due {
+            Some(t) => match requests.recv_timeout(t.saturating_duration_since(now)) {
+                Ok(r) => Some(r),
+                Err(RecvTimeoutError::Timeout) => None,
+                Err(RecvTimeoutError::Disconnected) => return,
+            },
+            None => match requests.recv() {
+                Ok(r) => Some(r),
+                Err(_) => return,
+            },
+        };
+        // Only the newest request of a kind matters, once its requests have stopped.
+        if let Some(r) = got {
+            let k = r.kind().index();
+            newest[k] = Some((r, Instant::now()));
+        }
     }
 }
 
@@ -95,8 +269,8 @@ fn compute(req: Request) -> Outcome {
 pub struct Background {
     to_worker: Sender<Request>,
     from_worker: Receiver<Outcome>,
-    /// The newest generation submitted and not yet answered.
-    pending: Option<u64>,
+    /// Per kind, the newest generation submitted and not yet answered.
+    pending: [Option<u64>; 3],
     /// The terminal loop's waker, read by the worker when an outcome is ready.
     waker: Arc<Mutex<Option<Waker>>>,
 }
@@ -123,38 +297,11 @@ impl Background {
         let (outcomes, from_worker) = channel::<Outcome>();
         let waker: Arc<Mutex<Option<Waker>>> = Arc::default();
         let shared = waker.clone();
-        thread::spawn(move || {
-            while let Ok(mut req) = requests.recv() {
-                // Only the newest request matters, once the requests have stopped.
-                loop {
-                    match requests.recv_timeout(QUIET) {
-                        Ok(newer) => req = newer,
-                        Err(RecvTimeoutError::Timeout) => break,
-                        Err(RecvTimeoutError::Disconnected) => return,
-                    }
-                }
-                if outcomes.send(compute(req)).is_err() {
-                    return;
-                }
-                // After the send: a waker set meanwhile either sees it here, or the app takes
-                // the outcome when it sets the waker (`App::set_waker` polls).
-                let wake = shared
-                    .lock()
-                    .map(|w| w.clone())
-                    .unwrap_or_else(|e| e.into_inner().clone());
-                if let Some(w) = wake {
-                    // The loop takes the outcome on its own thread and redraws.
-                    w.wake(|app| {
-                        app.receive_background();
-                        Effect::None
-                    });
-                }
-            }
-        });
+        thread::spawn(move || work(requests, outcomes, shared));
         Background {
             to_worker,
             from_worker,
-            pending: None,
+            pending: [None, None, None],
             waker,
         }
     }
@@ -169,20 +316,26 @@ impl Background {
 
     /// Queue a job.
     pub fn submit(&mut self, req: Request) {
-        let generation = req.generation();
+        let (generation, kind) = (req.generation(), req.kind());
         if self.to_worker.send(req).is_ok() {
-            self.pending = Some(generation);
+            self.pending[kind.index()] = Some(generation);
         }
     }
 
-    /// Whether a submitted job has not answered yet.
+    /// Whether a submitted job (of any kind) has not answered yet.
     pub fn pending(&self) -> bool {
-        self.pending.is_some()
+        self.pending.iter().any(Option::is_some)
+    }
+
+    /// Whether a submitted job of this kind has not answered yet.
+    pub fn pending_kind(&self, kind: Kind) -> bool {
+        self.pending[kind.index()].is_some()
     }
 
     fn received(&mut self, o: &Outcome) {
-        if self.pending == Some(o.generation()) {
-            self.pending = None;
+        let slot = &mut self.pending[o.kind().index()];
+        if *slot == Some(o.generation()) {
+            *slot = None;
         }
     }
 
@@ -197,7 +350,7 @@ impl Background {
                 }
                 Err(TryRecvError::Empty) => break,
                 Err(TryRecvError::Disconnected) => {
-                    self.pending = None;
+                    self.pending = [None, None, None];
                     break;
                 }
             }
@@ -209,7 +362,7 @@ impl Background {
     pub fn wait(&mut self, timeout: Duration) -> Vec<Outcome> {
         let deadline = Instant::now() + timeout;
         let mut out = self.poll();
-        while self.pending.is_some() {
+        while self.pending() {
             let left = deadline.saturating_duration_since(Instant::now());
             match self.from_worker.recv_timeout(left) {
                 Ok(o) => {
@@ -218,7 +371,7 @@ impl Background {
                 }
                 Err(RecvTimeoutError::Timeout) => break,
                 Err(RecvTimeoutError::Disconnected) => {
-                    self.pending = None;
+                    self.pending = [None, None, None];
                     break;
                 }
             }

@@ -243,6 +243,12 @@ pub const KEYMAP: &[Binding] = &[
     },
     Binding {
         modes: NORMAL,
+        keys: Keys::Each(&[(ch('f'), Action::ToggleFlutter)]),
+        what: "flutter panel (V-g, V-f) in place of the determinant chart (needs aero data)",
+        hint: Some((1, "flutter")),
+    },
+    Binding {
+        modes: NORMAL,
         keys: Keys::Each(&[(ch('s'), Action::Save), (ch('w'), Action::SaveAs)]),
         what: "save / save as",
         hint: Some((1, "save")),

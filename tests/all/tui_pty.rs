@@ -438,3 +438,61 @@ fn edits_reach_the_recovery_file_within_seconds_even_before_a_sigkill() {
     let kept = wingmodes::Model::load(&recovery).unwrap();
     assert_eq!(kept.stations[0].ei, 1.2e10);
 }
+
+/// The status bar's flutter text (`flutter 137.3 m/s (+2.1%)`), and whether it is marked as
+/// updating (`~`).
+fn flutter_status(sc: &vt100::Screen) -> Option<(String, bool)> {
+    let contents = sc.contents();
+    let bar = contents.lines().rev().find(|l| l.contains(" | flutter "))?;
+    let start = bar.find(" | flutter ")? + 3;
+    let rest = bar[start..].trim_end();
+    let rest = rest.strip_suffix("? help").unwrap_or(rest).trim_end();
+    match rest.strip_suffix(" ~") {
+        Some(stale) => Some((stale.to_string(), true)),
+        None => Some((rest.to_string(), false)),
+    }
+}
+
+/// Edit → current flutter panel with the real loop: GJ of the root station × 1.05 and back,
+/// each time timed from the key's bytes to the frame whose status bar shows the new flutter
+/// speed, unmarked (the background worker's result, through the app's waker). The medians are
+/// printed (`cargo test --release tui_pty::edit_to -- --nocapture`); README, "Performance",
+/// quotes them. The bound asserted is loose (a loaded machine must not fail it); the target
+/// is 100 ms.
+#[test]
+fn edit_to_current_flutter_panel_in_a_real_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("goland.yaml");
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("models/goland_wing.yaml"),
+        &path,
+    )
+    .unwrap();
+    let mut s = Session::start(&path, dir.path());
+    s.wait_for("the first flutter analysis", |sc| {
+        flutter_status(sc).is_some_and(|(t, stale)| t == "flutter 137.3 m/s" && !stale)
+    });
+    s.send(b"fllll");
+    s.wait_for("the flutter panel", |sc| {
+        sc.contents().contains("Flutter V-g V-f")
+    });
+    let mut times = Vec::new();
+    let mut before = "flutter 137.3 m/s".to_string();
+    for i in 0..8 {
+        let t0 = Instant::now();
+        s.send(if i % 2 == 0 { b"+" } else { b"-" });
+        s.wait_for("the new flutter speed", |sc| {
+            flutter_status(sc).is_some_and(|(t, stale)| t != before && !stale)
+        });
+        times.push(t0.elapsed());
+        before = flutter_status(s.parser.screen()).unwrap().0;
+    }
+    times.sort();
+    let median = times[times.len() / 2];
+    eprintln!(
+        "edit -> current flutter panel (Goland, pty, real loop): median {median:?}, all {times:?}"
+    );
+    assert!(median < Duration::from_secs(5), "{times:?}");
+    s.send(b"qy");
+    s.wait_exit();
+}

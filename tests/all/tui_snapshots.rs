@@ -150,3 +150,69 @@ fn a_long_station_table_scrolls_to_the_cursor() {
         "the cursor is on row 30"
     );
 }
+
+/// The Goland wing (aero data) after `keys`.
+fn goland_with(keys_: &str) -> App {
+    let mut a = App::new(
+        crate::common::model("goland_wing.yaml"),
+        None,
+        "goland_wing.yaml".into(),
+    );
+    a.set_color(false);
+    replay(&mut a, &input::parse(keys_).unwrap());
+    a
+}
+
+#[test]
+fn flutter_panel_80x24() {
+    let t = text(&goland_with("f"), 80, 24);
+    assert!(t.contains("Flutter V-g V-f"), "{t}");
+    assert!(t.contains("F 137.3"), "the flutter point, marked:\n{t}");
+    assert!(t.contains("flutter 137.3 m/s"), "the status line:\n{t}");
+    assert!(
+        !t.contains("Determinant"),
+        "in place of the determinant chart"
+    );
+    assert!(!t.contains("(updating)"), "render waits for the analysis");
+    insta::assert_snapshot!("flutter_80x24", t);
+}
+
+#[test]
+fn flutter_panel_120x40() {
+    let t = text(&goland_with("f"), 120, 40);
+    assert!(t.contains("D 252.7"), "divergence, marked:\n{t}");
+    assert!(
+        t.contains("300.0 m/s"),
+        "the speed axis with its unit:\n{t}"
+    );
+    insta::assert_snapshot!("flutter_120x40", t);
+}
+
+#[test]
+fn flutter_panel_after_baseline_and_edit_120x40() {
+    // Baseline, then GJ of both stations up by 5 % three times: later flutter, its change.
+    let t = text(&goland_with("fbllll+++j+++"), 120, 40);
+    assert!(t.contains("flutter 152.6 m/s (+11.2%)"), "{t}");
+    insta::assert_snapshot!("flutter_after_gj_edit_120x40", t);
+}
+
+#[test]
+fn flutter_panel_ascii_80x24() {
+    let mut a = goland_with("f");
+    a.set_ascii(true);
+    let t = text(&a, 80, 24);
+    assert!(t.is_ascii(), "non-ASCII glyph in --ascii frame:\n{t}");
+    assert!(t.contains("F 137.3"), "{t}");
+    insta::assert_snapshot!("flutter_ascii_80x24", t);
+}
+
+#[test]
+fn flutter_key_without_aero_data_80x24() {
+    let t = text(&app_with("f"), 80, 24);
+    assert!(t.contains("no flutter panel"), "{t}");
+    assert!(
+        t.contains("Determinant"),
+        "the determinant chart stays:\n{t}"
+    );
+    insta::assert_snapshot!("flutter_without_aero_80x24", t);
+}

@@ -389,3 +389,150 @@ fn estimates_arrive_from_the_background_and_are_marked_while_stale() {
     assert_eq!(t.analysis().basis, wingmodes::model::BasisKind::Enriched);
     assert!(!t.modified());
 }
+
+/// The Goland wing in the workbench, its first analyses in.
+fn goland() -> App {
+    let mut a = App::new(
+        crate::common::model("goland_wing.yaml"),
+        None,
+        "goland_wing.yaml".into(),
+    );
+    a.set_color(false);
+    a.wait_background(std::time::Duration::from_secs(60));
+    a
+}
+
+/// The flutter speed the workbench shows, and whether it is the current model's.
+fn shown_flutter(a: &App) -> (f64, bool) {
+    let (r, current) = a.flutter().expect("a flutter analysis");
+    let p = r.as_ref().unwrap().flutter.expect("a flutter point");
+    (p.speed, current)
+}
+
+#[test]
+fn the_status_line_shows_the_flutter_speed_and_its_change_from_the_baseline() {
+    use std::time::Duration;
+    use wingmodes::tui::view::flutter::status_text;
+    let wait = Duration::from_secs(60);
+    let mut a = goland();
+    let (base, current) = shown_flutter(&a);
+    assert!(current);
+    // The library's value for the shipped model (README: 137.2573 m/s).
+    assert!((base - 137.2573).abs() < 1e-3, "{base}");
+    assert_eq!(status_text(&a).as_deref(), Some("flutter 137.3 m/s"));
+    press(&mut a, "b");
+    assert_eq!(a.baseline_flutter(), Some(Some(base)));
+    // GJ × 1.2 on both stations (0.99e6 → 1.188e6), typed into the edit prompt.
+    press(
+        &mut a,
+        "llll<Enter><C-u>1188000<Enter>j<Enter><C-u>1188000<Enter>",
+    );
+    assert_eq!(a.model().stations[1].gj, 1.188e6);
+    // Until the new analysis arrives the previous one stays, marked as updating.
+    if a.background_pending() && !a.flutter().unwrap().1 {
+        assert!(status_text(&a).unwrap().ends_with(" ~"));
+    }
+    a.wait_background(wait);
+    let (got, current) = shown_flutter(&a);
+    assert!(current);
+    // The same edit made to the model directly, solved and analysed by the library.
+    let mut m = crate::common::model("goland_wing.yaml");
+    for s in &mut m.stations {
+        s.gj *= 1.2;
+    }
+    let sol = wingmodes::Solver::new()
+        .solve(&m, &wingmodes::Analysis::from_model(&m))
+        .unwrap();
+    let want = wingmodes::flutter::analyze(&m, &sol)
+        .unwrap()
+        .flutter
+        .unwrap()
+        .speed;
+    assert!((got - want).abs() <= 1e-9 * want, "{got} vs {want}");
+    assert!(
+        got > base * 1.02,
+        "stiffer in torsion, later flutter: {got}"
+    );
+    let delta = (want - base) / base * 100.0;
+    assert_eq!(
+        status_text(&a).unwrap(),
+        format!("flutter {want:.1} m/s ({delta:+.1}%)")
+    );
+    // Undo: back to the baseline's speed, +0.0 %.
+    press(&mut a, "uu");
+    a.wait_background(wait);
+    assert!((shown_flutter(&a).0 - base).abs() <= 1e-9 * base);
+    assert_eq!(
+        status_text(&a).as_deref(),
+        Some("flutter 137.3 m/s (+0.0%)")
+    );
+}
+
+#[test]
+fn f_toggles_the_flutter_panel_and_says_what_is_missing_without_aero_data() {
+    let mut a = goland();
+    assert!(!a.flutter_shown());
+    press(&mut a, "f");
+    assert!(a.flutter_shown());
+    press(&mut a, "f");
+    assert!(!a.flutter_shown());
+    // The paper airplane has no aero block.
+    let mut p = app();
+    press(&mut p, "f");
+    assert!(!p.flutter_shown());
+    let m = p.message().unwrap();
+    assert!(!m.text.contains('\n'));
+    assert!(m.text.contains("no aero: block"), "{}", m.text);
+    assert!(p.flutter().is_none());
+    assert_eq!(wingmodes::tui::view::flutter::status_text(&p), None);
+}
+
+#[test]
+fn a_burst_of_edits_costs_one_flutter_analysis_and_older_results_are_dropped() {
+    use std::time::Duration;
+    use wingmodes::tui::background::{Background, Outcome, Request};
+    let m = crate::common::model("goland_wing.yaml");
+    let sol = wingmodes::Solver::new()
+        .solve(&m, &wingmodes::Analysis::from_model(&m))
+        .unwrap();
+    let mut bg = Background::new();
+    for generation in 1..=5 {
+        bg.submit(Request::Flutter {
+            generation,
+            model: Box::new(m.clone()),
+            solution: Box::new(sol.clone()),
+        });
+    }
+    assert!(bg.pending());
+    let got = bg.wait(Duration::from_secs(60));
+    assert!(!bg.pending());
+    // Submitted within microseconds of each other, well inside the quiet time: only the
+    // newest is computed.
+    let gens: Vec<u64> = got.iter().map(Outcome::generation).collect();
+    assert_eq!(gens, vec![5]);
+    let Outcome::Flutter { result, .. } = &got[0] else {
+        panic!("a flutter outcome");
+    };
+    assert!(result.as_ref().unwrap().flutter.is_some());
+}
+
+#[test]
+fn undo_and_redo_keep_the_flutter_analysis_current() {
+    use std::time::Duration;
+    let wait = Duration::from_secs(60);
+    let mut a = goland();
+    let (base, _) = shown_flutter(&a);
+    press(&mut a, "llll+++++");
+    a.wait_background(wait);
+    let (up, current) = shown_flutter(&a);
+    assert!(current && up > base);
+    press(&mut a, "uuuuu");
+    a.wait_background(wait);
+    let (back, current) = shown_flutter(&a);
+    assert!(current && (back - base).abs() <= 1e-9 * base);
+    press(&mut a, "<C-r><C-r><C-r><C-r><C-r>");
+    a.wait_background(wait);
+    let (again, current) = shown_flutter(&a);
+    assert!(current);
+    assert!((again - up).abs() <= 1e-9 * up);
+}

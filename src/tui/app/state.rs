@@ -13,6 +13,7 @@ use super::history::{History, UNDO_DEPTH};
 use crate::determinant::{Method, Sweep};
 use crate::error::SolveError;
 use crate::estimate::Estimates;
+use crate::flutter::FlutterAnalysis;
 use crate::model::{
     ChangedOnDisk, EMBEDDED_EXAMPLE, EMBEDDED_NAME, Field, FileIdentity, Layout, LoadedModel,
     Model, OriginalText, SaveText, Saved, Station, num,
@@ -212,6 +213,14 @@ pub struct App {
     generation: u64,
     /// The newest estimates received and the generation they belong to.
     estimates: Option<(u64, Result<Estimates, String>)>,
+    /// The flutter panel is drawn in place of the determinant chart (`f`; only while the
+    /// model has aero data).
+    pub(super) flutter_panel: bool,
+    /// The newest flutter analysis received and the generation it belongs to.
+    flutter: Option<(u64, Result<Box<FlutterAnalysis>, String>)>,
+    /// The baseline's generation and, once its analysis is in, its flutter speed (`None`
+    /// inside: none in range, or no analysis).
+    baseline_flutter: Option<(u64, Option<Option<f64>>)>,
 }
 
 impl App {
@@ -252,6 +261,9 @@ impl App {
             background: Background::new(),
             generation: 0,
             estimates: None,
+            flutter_panel: false,
+            flutter: None,
+            baseline_flutter: None,
         };
         if app.resolve().is_ok() {
             app.selected = app.first_elastic();
@@ -371,6 +383,78 @@ impl App {
             .map(|(g, e)| (e, *g == self.generation))
     }
 
+    /// Whether the model has aero data (a flutter analysis).
+    pub fn has_aero(&self) -> bool {
+        self.model.aero.is_some()
+    }
+
+    /// Whether the flutter panel is drawn in place of the determinant chart.
+    pub fn flutter_shown(&self) -> bool {
+        self.flutter_panel && self.has_aero()
+    }
+
+    /// The newest flutter analysis received, and whether it belongs to the solution on screen
+    /// (else it is the previous one's, and the current one is being computed). `None` without
+    /// aero data, or before the first analysis has arrived.
+    pub fn flutter(&self) -> Option<(&Result<Box<FlutterAnalysis>, String>, bool)> {
+        if !self.has_aero() {
+            return None;
+        }
+        self.flutter
+            .as_ref()
+            .map(|(g, r)| (r, *g == self.generation))
+    }
+
+    /// The baseline's flutter speed: `None` without a baseline (or while its analysis is
+    /// still being computed), `Some(None)` when the baseline has no flutter point in range.
+    pub fn baseline_flutter(&self) -> Option<Option<f64>> {
+        self.baseline_flutter.and_then(|(_, s)| s)
+    }
+
+    /// `b`: the current model's flutter speed becomes the baseline's (now, or when the
+    /// current analysis arrives).
+    pub(super) fn set_flutter_baseline(&mut self) {
+        if !self.has_aero() {
+            self.baseline_flutter = None;
+            return;
+        }
+        let known = match &self.flutter {
+            Some((g, r)) if *g == self.generation => Some(flutter_speed(r)),
+            _ => None,
+        };
+        self.baseline_flutter = Some((self.generation, known));
+        // Still being computed: the edits after `b` would drop that request (only the newest
+        // counts), so the baseline gets its own.
+        if known.is_none()
+            && self.solve_error.is_none()
+            && let Some(sol) = &self.solution
+        {
+            self.background.submit(Request::FlutterBaseline {
+                generation: self.generation,
+                model: Box::new(self.model.clone()),
+                solution: Box::new(sol.clone()),
+            });
+        }
+    }
+
+    /// `f`: the flutter panel in place of the determinant chart, or back; without aero data
+    /// the status bar says what is missing.
+    pub(super) fn toggle_flutter(&mut self) {
+        if !self.has_aero() {
+            self.flutter_panel = false;
+            self.info(
+                "no flutter panel: the model has no aero: block (and chord, ea on every station)",
+            );
+            return;
+        }
+        self.flutter_panel = !self.flutter_panel;
+        self.info(if self.flutter_panel {
+            "flutter panel: damping g and frequency vs speed (f: determinant chart)"
+        } else {
+            "determinant chart (f: flutter panel)"
+        });
+    }
+
     /// Whether a background job (the current estimates) has not answered yet.
     pub fn background_pending(&self) -> bool {
         self.background.pending()
@@ -402,6 +486,19 @@ impl App {
                         .is_none_or(|(g, _)| generation >= *g)
                     {
                         self.estimates = Some((generation, result));
+                    }
+                }
+                Outcome::Flutter {
+                    generation, result, ..
+                } => {
+                    if let Some((g, known @ None)) = &mut self.baseline_flutter
+                        && *g == generation
+                    {
+                        *known = Some(flutter_speed(&result));
+                    }
+                    // An older generation's analysis never replaces a newer one.
+                    if self.flutter.as_ref().is_none_or(|(g, _)| generation >= *g) {
+                        self.flutter = Some((generation, result));
                     }
                 }
             }
@@ -703,6 +800,13 @@ impl App {
                     model: Box::new(self.model.clone()),
                     analysis: self.analysis,
                 });
+                if self.model.aero.is_some() {
+                    self.background.submit(Request::Flutter {
+                        generation: self.generation,
+                        model: Box::new(self.model.clone()),
+                        solution: Box::new(sol.clone()),
+                    });
+                }
                 self.sweep = Some(sweep);
                 self.selected = self.selected.min(sol.modes().len().saturating_sub(1));
                 self.solution = Some(sol);
@@ -831,6 +935,11 @@ impl App {
             },
         )
     }
+}
+
+/// The flutter speed of an analysis (`None`: no flutter point in range, or no analysis).
+fn flutter_speed(r: &Result<Box<FlutterAnalysis>, String>) -> Option<f64> {
+    r.as_ref().ok().and_then(|a| a.flutter).map(|p| p.speed)
 }
 
 /// `3 s`, `5 min`, `2 h`, `4 days`.

@@ -52,6 +52,7 @@ pub fn update(app: &mut App, action: Action) -> Effect {
                 app.baseline = Some(s.modes().iter().map(|m| m.hz()).collect());
                 app.info("baseline set: the Modes list now shows the change from it");
             }
+            app.set_flutter_baseline();
         }
         Action::Undo => travel(app, true),
         Action::Redo => travel(app, false),
@@ -81,6 +82,7 @@ pub fn update(app: &mut App, action: Action) -> Effect {
         }
         Action::Help => app.mode = InputMode::Help,
         Action::ToggleUnits => app.show_rad = !app.show_rad,
+        Action::ToggleFlutter => app.toggle_flutter(),
         Action::Input(req) => input(app, req),
         Action::Accept => return accept(app),
         Action::Cancel => cancel(app),

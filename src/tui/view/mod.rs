@@ -3,6 +3,7 @@
 
 pub mod airplane;
 pub mod determinant;
+pub mod flutter;
 pub mod help;
 pub mod modes;
 pub mod recovery;
@@ -67,7 +68,11 @@ pub fn draw(f: &mut Frame, app: &App) {
     }
     let [d, s] =
         Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(bottom);
-    determinant::draw(f, d, app, &theme);
+    if app.flutter_shown() {
+        flutter::draw(f, d, app, &theme);
+    } else {
+        determinant::draw(f, d, app, &theme);
+    }
     shape::draw(f, s, app, &theme);
     status::draw(f, status_area, app, &theme);
     match app.mode() {

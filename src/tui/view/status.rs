@@ -50,9 +50,18 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         " {} ",
         keymap::hint_for(Mode::Normal, Action::Help).unwrap_or_default()
     );
-    let [l, r] =
-        Layout::horizontal([Constraint::Min(1), Constraint::Length(hint.len() as u16)]).areas(bar);
+    // The flutter speed (models with aero data) keeps its place; the left part is cut first.
+    let flutter = super::flutter::status_text(app)
+        .map(|t| format!(" | {t}"))
+        .unwrap_or_default();
+    let [l, fl, r] = Layout::horizontal([
+        Constraint::Min(1),
+        Constraint::Length(flutter.chars().count() as u16),
+        Constraint::Length(hint.len() as u16),
+    ])
+    .areas(bar);
     f.render_widget(Paragraph::new(left).style(theme.header()), l);
+    f.render_widget(Paragraph::new(flutter).style(theme.header()), fl);
     f.render_widget(Paragraph::new(hint).style(theme.cursor()), r);
     match app.mode() {
         InputMode::Edit { target, input } => {
