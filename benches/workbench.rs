@@ -7,7 +7,7 @@
 //! Target: ≤ 2 ms median.
 
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ratatui::Terminal;
@@ -19,13 +19,39 @@ use wingmodes::tui::{Action, App, update, view};
 /// One model's key-to-frame bench: the cursor `right` columns to the right of the first
 /// editable one (3: EI), then ×1.05 and ÷1.05 in turn so the model stays where it started.
 fn bench_model(c: &mut Criterion, name: &str, model: Model, right: usize) {
-    let mut app = App::new(model, None, name.into());
+    bench_keys(
+        c,
+        &format!("key_to_frame_{name}_120x40"),
+        model,
+        right,
+        false,
+        (120, 40),
+    );
+}
+
+/// [`bench_model`] with the flutter panel on or off (`flutter`): the key path submits the
+/// flutter analysis to the worker (a copy of the model and the solution) and draws the panel
+/// from the last result; the analysis itself runs on the worker thread, off the key path.
+fn bench_keys(
+    c: &mut Criterion,
+    id: &str,
+    model: Model,
+    right: usize,
+    flutter: bool,
+    (w, h): (u16, u16),
+) {
+    let mut app = App::new(model, None, id.into());
+    if flutter {
+        update(&mut app, Action::ToggleFlutter);
+        assert!(app.flutter_shown(), "{id}: the model has aero data");
+        app.wait_background(Duration::from_secs(60));
+    }
     for _ in 0..right {
         update(&mut app, Action::Move(Dir::Right));
     }
-    let mut terminal = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).expect("test backend");
     let mut up = true;
-    c.bench_function(&format!("key_to_frame_{name}_120x40"), |b| {
+    c.bench_function(id, |b| {
         b.iter(|| {
             let f = if up { 1.05 } else { 1.0 / 1.05 };
             up = !up;
@@ -44,11 +70,82 @@ fn shipped(name: &str) -> Model {
     Model::load(&path).expect("shipped model")
 }
 
+/// The transport wing with aero data (chord tapering 300 → 84 in, elastic axis at 38 %), as in
+/// the flutter tests.
+fn transport_with_aero() -> Model {
+    let mut m = shipped("transport_wing.yaml");
+    for s in &mut m.stations {
+        s.chord = Some(300.0 * (1.0 - 0.72 * s.x));
+        s.ea = Some(0.38);
+    }
+    m.aero = Some(wingmodes::model::Aero {
+        density: 1.146e-7,
+        speed_max: 12_000.0,
+        speed_points: None,
+        lift_slope: None,
+        modes: None,
+    });
+    m.validate().expect("valid");
+    m
+}
+
+/// Edit → current flutter panel: one edit (×1.05, ÷1.05 in turn), then the loop's part of
+/// waiting (taking the worker's outcomes as they arrive) until the analysis on screen is the
+/// edited model's, then a frame. The worker's quiet time (40 ms) is part of it; target
+/// ≤ 100 ms. Each edit is a lone one: the worker is left idle before the next (the error
+/// estimates of the edit done, untimed), as after a user's edit and a look at the result. (A
+/// stream of edits spaced just wider than the estimates' quiet time can find the worker busy
+/// with the previous edit's estimates; `tests/all/tui_pty.rs` times edits in a row.)
+fn edit_to_current_flutter(c: &mut Criterion, id: &str, model: Model, right: usize) {
+    let mut app = App::new(model, None, id.into());
+    update(&mut app, Action::ToggleFlutter);
+    app.wait_background(Duration::from_secs(60));
+    for _ in 0..right {
+        update(&mut app, Action::Move(Dir::Right));
+    }
+    let mut terminal = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
+    let mut up = true;
+    c.bench_function(id, |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let f = if up { 1.05 } else { 1.0 / 1.05 };
+                up = !up;
+                let t0 = Instant::now();
+                update(&mut app, Action::Scale(f));
+                while !app.flutter().is_some_and(|(_, current)| current) {
+                    std::thread::sleep(Duration::from_micros(200));
+                    app.receive_background();
+                }
+                terminal
+                    .draw(|fr| view::draw(fr, black_box(&app)))
+                    .expect("draw");
+                total += t0.elapsed();
+                app.wait_background(Duration::from_secs(60));
+            }
+            total
+        })
+    });
+}
+
 fn key_to_frame(c: &mut Criterion) {
     bench_model(c, "paper", Model::embedded_example(), 0);
     bench_model(c, "transport", shipped("transport_wing.yaml"), 3);
     bench_model(c, "stick", shipped("stick_model.yaml"), 3);
     bench_model(c, "goland", shipped("goland_wing.yaml"), 3);
+    // The flutter panel on: Goland editing GJ (4 columns right), and the transport wing on
+    // its fuselage with aero data (the tests' variant of the shipped model has none).
+    let goland = || shipped("goland_wing.yaml");
+    let id = "key_to_frame_goland_flutter_120x40";
+    bench_keys(c, id, goland(), 4, true, (120, 40));
+    let id = "key_to_frame_goland_flutter_80x24";
+    bench_keys(c, id, goland(), 4, true, (80, 24));
+    let id = "key_to_frame_transport_flutter_120x40";
+    bench_keys(c, id, transport_with_aero(), 3, true, (120, 40));
+    let id = "edit_to_current_flutter_goland_120x40";
+    edit_to_current_flutter(c, id, goland(), 4);
+    let id = "edit_to_current_flutter_transport_120x40";
+    edit_to_current_flutter(c, id, transport_with_aero(), 3);
     let app = App::new(Model::embedded_example(), None, "paper".into());
     let mut terminal = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
     c.bench_function("redraw_only_paper_120x40", |b| {
