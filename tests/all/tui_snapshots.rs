@@ -216,3 +216,13 @@ fn flutter_key_without_aero_data_80x24() {
     );
     insta::assert_snapshot!("flutter_without_aero_80x24", t);
 }
+
+#[test]
+fn aero_settings_in_the_airplane_panel_80x24() {
+    // At 80 columns the Airplane panel takes the Stations panel's place while it has the
+    // focus; it scrolls to the aero rows below the spring.
+    let t = text(&goland_with("f<Tab>jjjjjjjjj"), 80, 24);
+    assert!(t.contains("V max"), "{t}");
+    assert!(t.contains("Flutter V-g V-f"), "{t}");
+    insta::assert_snapshot!("flutter_airplane_aero_80x24", t);
+}

@@ -536,3 +536,43 @@ fn undo_and_redo_keep_the_flutter_analysis_current() {
     assert!(current);
     assert!((again - up).abs() <= 1e-9 * up);
 }
+
+#[test]
+fn the_aero_block_is_edited_in_the_airplane_panel() {
+    use std::time::Duration;
+    use wingmodes::model::{AeroField, Field};
+    use wingmodes::tui::view::flutter::status_text;
+    let wait = Duration::from_secs(60);
+    let mut a = goland();
+    // Below the geometry, fuselage and spring rows: density, V max, V points, lift slope, modes.
+    press(&mut a, "<Tab>jjjjjjjjj");
+    assert_eq!(a.current_target(), Some(Field::Aero(AeroField::SpeedMax)));
+    press(&mut a, "<Enter><C-u>100<Enter>");
+    assert_eq!(a.model().aero.as_ref().unwrap().speed_max, 100.0);
+    a.wait_background(wait);
+    assert_eq!(
+        status_text(&a).as_deref(),
+        Some("no flutter below 100.0 m/s")
+    );
+    press(&mut a, "u");
+    a.wait_background(wait);
+    assert_eq!(status_text(&a).as_deref(), Some("flutter 137.3 m/s"));
+    // The flutter modes are a count: - steps down by one, a fraction is refused.
+    press(&mut a, "jjj");
+    assert_eq!(a.current_target(), Some(Field::Aero(AeroField::Modes)));
+    let before = a.value_of(Field::Aero(AeroField::Modes));
+    press(&mut a, "-");
+    assert_eq!(a.value_of(Field::Aero(AeroField::Modes)), before - 1.0);
+    press(&mut a, "<Enter><C-u>2.5<Enter>");
+    assert_eq!(a.value_of(Field::Aero(AeroField::Modes)), before - 1.0);
+    assert!(a.message().unwrap().error);
+    assert!(
+        a.message().unwrap().text.contains("whole number"),
+        "{}",
+        a.message().unwrap().text
+    );
+    a.wait_background(wait);
+    let (r, current) = a.flutter().unwrap();
+    assert!(current);
+    assert_eq!(r.as_ref().unwrap().branches.len(), before as usize - 1);
+}

@@ -3,7 +3,9 @@
 //! [`Model::set_value`], so a field added to the schema needs a line here to appear in the
 //! workbench and nothing else.
 
-use crate::model::{Field, FuselageField, Model, PointMassField, StationField, SuspensionField};
+use crate::model::{
+    AeroField, Field, FuselageField, Model, PointMassField, StationField, SuspensionField,
+};
 
 /// The columns of the Stations table: every beam quantity of the schema, in order (the
 /// aerodynamic section data is not shown yet).
@@ -14,8 +16,8 @@ pub fn station_column(col: usize) -> StationField {
     STATION_COLUMNS[col.min(STATION_COLUMNS.len() - 1)]
 }
 
-/// The rows of the Airplane panel for a model: geometry, fuselage, spring, then four rows per
-/// point mass.
+/// The rows of the Airplane panel for a model: geometry, fuselage, spring, four rows per
+/// point mass, then the `aero` block's settings when the model has one.
 pub fn airplane_fields(model: &Model) -> Vec<Field> {
     let mut v = vec![Field::Semispan, Field::SweepDeg];
     v.extend(FuselageField::ALL.map(Field::Fuselage));
@@ -23,7 +25,16 @@ pub fn airplane_fields(model: &Model) -> Vec<Field> {
     for i in 0..model.point_masses.len() {
         v.extend(PointMassField::ALL.map(|q| Field::PointMass(i, q)));
     }
+    if model.aero.is_some() {
+        v.extend(AeroField::ALL.map(Field::Aero));
+    }
     v
+}
+
+/// Whether a field holds a whole number (`+`/`-` step it by at least 1; a typed fraction is
+/// refused).
+pub fn is_count(field: Field) -> bool {
+    matches!(field, Field::Aero(q) if q.is_count())
 }
 
 /// The short label of an Airplane row (at most 13 characters).
@@ -48,6 +59,11 @@ pub fn label(field: Field, model: &Model) -> String {
             };
             format!("{name} {what}")
         }
+        Field::Aero(AeroField::Density) => "air density".into(),
+        Field::Aero(AeroField::SpeedMax) => "V max".into(),
+        Field::Aero(AeroField::SpeedPoints) => "V points".into(),
+        Field::Aero(AeroField::LiftSlope) => "lift slope".into(),
+        Field::Aero(AeroField::Modes) => "flutter modes".into(),
         other => other.to_string(),
     }
 }

@@ -925,6 +925,14 @@ impl App {
         let Some(old) = self.model.value(t) else {
             return false;
         };
+        if fields::is_count(t) && !(v.is_finite() && v >= 0.0 && v.fract() == 0.0) {
+            self.error(format!(
+                "refused: {}: must be a whole number (got {})",
+                fields::describe(t, &self.model),
+                num(v)
+            ));
+            return false;
+        }
         let what = format!("{} = {}", fields::describe(t, &self.model), num(v));
         self.edit(
             &what,

@@ -183,6 +183,15 @@ fn scale(app: &mut App, f: f64) {
             let v = app.value_of(t);
             if v == 0.0 {
                 app.error("the value is 0: scaling keeps it 0 (Enter to type a value)");
+            } else if fields::is_count(t) {
+                // A count: the nearest whole number, and at least one step.
+                let n = (v * f).round();
+                let n = match (n == v, f > 1.0) {
+                    (false, _) => n,
+                    (true, true) => v + 1.0,
+                    (true, false) => v - 1.0,
+                };
+                app.set_value(t, n);
             } else {
                 app.set_value(t, v * f);
             }
