@@ -6,7 +6,7 @@
 //! | [`action`] | what a key can ask for ([`Action`]) |
 //! | [`keymap`] | the key table: dispatch, help, hints and the README's key table all come from it |
 //! | [`app`] | the state ([`App`]), its field registry, undo history and `update` |
-//! | [`background`] | the worker thread for work off the key path (the error estimates) |
+//! | [`background`] | the worker thread for work off the key path (the error estimates, the flutter analysis) |
 //! | [`event`] | what wakes the terminal loop (inputs, signals, background results) and the [`Waker`] |
 //! | [`session`] | the disk side: opening (with the recovery offer), saving, reloading, the recovery guard |
 //! | [`recovery`] | the recovery file: where it goes, atomic writes, reading it back |

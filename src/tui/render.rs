@@ -36,7 +36,7 @@ pub fn buffer_text(buf: &Buffer) -> String {
 }
 
 /// How long a headless replay waits at most for the pending background job (the error
-/// estimates) before the frame is drawn without it.
+/// estimates, the flutter analysis) before the frame is drawn without it.
 pub const BACKGROUND_WAIT: std::time::Duration = std::time::Duration::from_secs(60);
 
 /// Apply keys as a user would, then wait for the pending background job, so that the frame
