@@ -226,3 +226,32 @@ fn aero_settings_in_the_airplane_panel_80x24() {
     assert!(t.contains("Flutter V-g V-f"), "{t}");
     insta::assert_snapshot!("flutter_airplane_aero_80x24", t);
 }
+
+#[test]
+fn the_flutter_panel_draws_at_every_size_and_in_every_case() {
+    // No panic and no hang at any size, with colour, ASCII, rad/s, the free cases (rigid
+    // branches, no divergence) and zero density (no flutter, the wind-off frequencies).
+    for keys in ["f", "fc", "fcc", "fr", "f<Tab>jjjjjjjj<Enter><C-u>0<Enter>"] {
+        let mut a = goland_with(keys);
+        for ascii in [false, true] {
+            a.set_ascii(ascii);
+            a.set_color(!ascii);
+            for (w, h) in [
+                (80, 24),
+                (81, 25),
+                (100, 30),
+                (120, 40),
+                (200, 60),
+                (80, 60),
+            ] {
+                let t = text(&a, w, h);
+                assert!(t.contains("Flutter"), "{keys} {w}x{h}:\n{t}");
+                if ascii {
+                    assert!(t.is_ascii(), "{keys} {w}x{h}:\n{t}");
+                }
+            }
+        }
+    }
+    let t = text(&goland_with("f<Tab>jjjjjjjj<Enter><C-u>0<Enter>"), 120, 40);
+    assert!(t.contains("no flutter below 300.0 m/s"), "density 0:\n{t}");
+}
