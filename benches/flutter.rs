@@ -64,6 +64,16 @@ fn benches(c: &mut Criterion) {
     c.bench_function("f_transport_symmetric_flutter", |b| {
         b.iter(|| flutter::analyze(black_box(&t), &ts).unwrap())
     });
+    // What the workbench's key path pays to hand an analysis to the worker: a copy of the
+    // model and of the solution.
+    c.bench_function("f_transport_request_copy", |b| {
+        b.iter(|| {
+            (
+                Box::new(black_box(&t).clone()),
+                Box::new(black_box(&ts).clone()),
+            )
+        })
+    });
     let mut a = Analysis::from_model(&t);
     a.case = Case::Cantilever;
     let tc = solve(&t, &a).unwrap();
