@@ -959,3 +959,25 @@ pub fn short_duration(secs: u64) -> String {
         s => format!("{} days", s / 86400),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_older_flutter_analysis_never_replaces_a_newer_one() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/goland_wing.yaml");
+        let mut a = App::new(Model::load(Path::new(path)).unwrap(), None, "g".into());
+        a.wait_background(std::time::Duration::from_secs(60));
+        let g = a.generation;
+        let outcome = |generation, what: &str| Outcome::Flutter {
+            generation,
+            baseline: false,
+            result: Err(what.to_string()),
+        };
+        a.store(vec![outcome(g, "current"), outcome(g - 1, "stale")]);
+        let (r, current) = a.flutter().unwrap();
+        assert!(current);
+        assert_eq!(r.as_ref().unwrap_err(), "current");
+    }
+}
