@@ -226,7 +226,7 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[(ch('b'), Action::Baseline)]),
-        what: "set the baseline for the change column",
+        what: "set the baseline for the change column (and the flutter speed)",
         hint: Some((1, "baseline")),
     },
     Binding {
@@ -244,7 +244,7 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[(ch('f'), Action::ToggleFlutter)]),
-        what: "flutter panel (V-g, V-f) in place of the determinant chart (needs aero data)",
+        what: "flutter panel: V-g, V-f in place of the determinant chart (aero data)",
         hint: Some((1, "flutter")),
     },
     Binding {
