@@ -444,6 +444,10 @@ pub enum NoExact {
     NoDistributedMass,
     #[error("the wing has no torsional inertia (Im = 0)")]
     NoTorsionalInertia,
+    #[error(
+        "the section's mass lies on one line (m·Im = me² to within 1e-6), where the exact solution degenerates"
+    )]
+    SingularSectionMass,
     #[error("torsion-only {case} analysis needs sweep_deg = 0")]
     NeedsUnswept { case: Case, coupling: Coupling },
     #[error("the Ritz solution has no elastic mode to compare")]
@@ -498,6 +502,12 @@ pub enum FemError {
     /// A station of a sampling grid that is not a finite number in 0..=1.
     #[error("grid point {value} is not a station in 0..=1")]
     BadGrid { value: f64 },
+    /// More stations than the reference's meshes can take in reasonable time (every station
+    /// is a node of every mesh).
+    #[error(
+        "the finite-element reference takes at most {max} stations (this model has {stations}: every station is a node of every mesh)"
+    )]
+    TooManyStations { stations: usize, max: usize },
 }
 
 /// A name that is not one of an enum's (`--case sideways`).

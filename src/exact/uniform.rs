@@ -29,6 +29,10 @@ use nalgebra::{DMatrix, SymmetricEigen};
 use crate::boundary::root_constraints;
 use crate::determinant::{SignedLog, brent, lu_determinant};
 use crate::error::NoExact;
+
+/// Below this fraction of `m Im`, `m Im − me²` counts as zero for the exact solution (see
+/// [`UniformWing::supports`]).
+const SINGULAR_MASS: f64 = 1e-6;
 use crate::model::{Case, Coupling, Fuselage, Model};
 use crate::roots::bisect;
 
@@ -161,6 +165,16 @@ impl UniformWing {
     pub fn supports(&self, case: Case, coupling: Coupling) -> Result<(), NoExact> {
         if coupling.has_torsion() && self.im <= 0.0 {
             return Err(NoExact::NoTorsionalInertia);
+        }
+        // With `m Im = me²` (all the section's mass on one line) the cubic has the root μ = 0,
+        // whose solutions are polynomials, not the sines and exponentials used here; close to
+        // it that root is lost to cancellation. A relative margin of 1e-6 keeps the constant
+        // term `m Im − me²` good to about 1e-10 (the rounding of `m Im` is 1e-16 of it).
+        if coupling == Coupling::Coupled
+            && self.me != 0.0
+            && self.m * self.im - self.me * self.me <= SINGULAR_MASS * self.m * self.im
+        {
+            return Err(NoExact::SingularSectionMass);
         }
         if case == Case::Symmetric && coupling == Coupling::Torsion && self.sweep.sin() != 0.0 {
             return Err(NoExact::NeedsUnswept { case, coupling });

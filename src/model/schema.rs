@@ -212,7 +212,9 @@ impl Station {
     /// Linear interpolation between two stations at parameter `t ∈ [0, 1]`. The aerodynamic
     /// data is interpolated where both stations have it, and absent otherwise.
     pub fn lerp(&self, other: &Station, t: f64) -> Station {
-        let l = |a: f64, b: f64| a + (b - a) * t;
+        // Weighted form: exact at both ends, and positive wherever both ends are (the
+        // difference form `a + (b − a) t` loses the small end of a large contrast).
+        let l = |a: f64, b: f64| a * (1.0 - t) + b * t;
         let lo = |a: Option<f64>, b: Option<f64>| Some(l(a?, b?));
         Station {
             x: l(self.x, other.x),

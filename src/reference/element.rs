@@ -113,7 +113,9 @@ impl Linear {
     /// stiffness's zero (just outside the element) doubling.
     fn breaks(&self, out: &mut Vec<(f64, f64)>) {
         let (lo, hi) = (self.p0.min(self.p1), self.p0.max(self.p1));
-        if hi <= 2.0 * lo {
+        // `lo > 0` also ends the doubling below (a zero would never double); a stiffness that
+        // vanishes at an end is not graded.
+        if hi <= 2.0 * lo || lo.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return;
         }
         // Distance (in t) from the zero of the stiffness to the soft end.

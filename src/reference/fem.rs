@@ -77,6 +77,13 @@ use crate::model::{Case, Coupling, Model};
 /// Rounding floor of a relative frequency uncertainty.
 const ROUNDING: f64 = 1e-12;
 
+/// The most stations [`solve`] takes. Every station is a node of every mesh, and the cost
+/// grows faster than the node count (measured on a linear taper sampled at n stations: 0.17 s
+/// at 100, 0.76 s at 200, 2.9 s at 300, and at 2,000 the meshes lose digits before two can be
+/// compared); past this a model gets a clear refusal at once instead of a long wait (the
+/// workbench's worker would spend it after every pause in editing).
+pub const MAX_STATIONS: usize = 250;
+
 /// Refinement settings of [`solve_with`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
@@ -377,6 +384,12 @@ pub fn solve_with(
     modes: usize,
     options: &Options,
 ) -> Result<Reference, FemError> {
+    if model.stations.len() > MAX_STATIONS {
+        return Err(FemError::TooManyStations {
+            stations: model.stations.len(),
+            max: MAX_STATIONS,
+        });
+    }
     let scaled = Scaled::new(model, case, coupling)?;
     let elements = options
         .elements

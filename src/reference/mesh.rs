@@ -62,7 +62,9 @@ pub struct Coef {
 
 impl Coef {
     fn lerp(&self, o: &Coef, t: f64) -> Coef {
-        let l = |a: f64, b: f64| a + (b - a) * t;
+        // Weighted form: exact at both ends, and positive wherever both ends are (the
+        // difference form `a + (b − a) t` gives 0 at the soft end of a 1e17 contrast).
+        let l = |a: f64, b: f64| a * (1.0 - t) + b * t;
         Coef {
             m: l(self.m, o.m),
             me: l(self.me, o.me),

@@ -23,8 +23,8 @@ pub mod fem;
 mod mesh;
 
 pub use fem::{
-    LevelSummary, MeshSolution, MeshSpec, ModeShape, Options, Reference, solve, solve_mesh,
-    solve_with,
+    LevelSummary, MAX_STATIONS, MeshSolution, MeshSpec, ModeShape, Options, Reference, solve,
+    solve_mesh, solve_with,
 };
 
 pub use crate::error::FemError;

@@ -16,6 +16,7 @@ mod enrichment;
 mod exact;
 mod flutter;
 mod flutter_cli;
+mod hostile;
 mod input_errors;
 mod lumped;
 mod model_input;
