@@ -174,14 +174,30 @@ impl RecoveryFile {
     }
 
     /// Write the document's recovery text: beside the model, or in the state directory when
-    /// that fails. Returns where it went.
+    /// that fails. A place whose file another running workbench wrote (two sessions on one
+    /// model) is left to it; when both are, the text goes to this process's own name beside
+    /// the first place (`….wingmodes-recovery.PID`), which reopening does not offer but the
+    /// exit line names. Returns where it went.
     pub fn write(&self, model: &Model) -> Result<PathBuf, String> {
         let text = self.text(model);
         let mut errors = Vec::new();
+        let mut held = Vec::new();
         for place in self.places() {
+            if let Some(pid) = held_by_another(place) {
+                held.push(pid);
+                continue;
+            }
             match write_atomically(place, &text) {
                 Ok(()) => return Ok(place.to_path_buf()),
                 Err(e) => errors.push(format!("{}: {e}", place.display())),
+            }
+        }
+        if !held.is_empty()
+            && let Some(own) = self.own_place()
+        {
+            match write_atomically(&own, &text) {
+                Ok(()) => return Ok(own),
+                Err(e) => errors.push(format!("{}: {e}", own.display())),
             }
         }
         if errors.is_empty() {
@@ -190,11 +206,24 @@ impl RecoveryFile {
         Err(errors.join("; "))
     }
 
-    /// Remove this subject's recovery files (in every place; a link there is removed itself).
+    /// This process's own name for the recovery file, used when another running workbench
+    /// holds the usual places.
+    fn own_place(&self) -> Option<PathBuf> {
+        let first = self.places().next()?;
+        let mut name = first.file_name()?.to_os_string();
+        name.push(format!(".{}", std::process::id()));
+        Some(first.with_file_name(name))
+    }
+
+    /// Remove this subject's recovery files (in every place; a link there is removed itself),
+    /// except one that another running workbench wrote.
     pub fn remove(&self) -> Result<(), String> {
         let mut errors = Vec::new();
-        for p in self.places() {
-            match fs::remove_file(p) {
+        for p in self.places().map(Path::to_path_buf).chain(self.own_place()) {
+            if held_by_another(&p).is_some() {
+                continue;
+            }
+            match fs::remove_file(&p) {
                 Ok(()) => {}
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
                 Err(e) => errors.push(format!("{}: {e}", p.display())),
@@ -251,6 +280,41 @@ pub fn read(path: &Path) -> Found {
     }
 }
 
+/// The process id in a recovery file's header (its first line), read without following a
+/// link and without reading more than the line.
+fn header_pid(path: &Path) -> Option<u32> {
+    use std::io::Read;
+    let meta = fs::symlink_metadata(path).ok()?;
+    if !meta.file_type().is_file() {
+        return None;
+    }
+    let mut head = Vec::with_capacity(512);
+    fs::File::open(path)
+        .ok()?
+        .take(512)
+        .read_to_end(&mut head)
+        .ok()?;
+    pid_of_header(&String::from_utf8_lossy(&head))
+}
+
+fn pid_of_header(text: &str) -> Option<u32> {
+    text.lines()
+        .next()
+        .and_then(|l| l.rsplit_once("(pid "))
+        .and_then(|(_, r)| r.split(')').next())
+        .and_then(|p| p.parse::<u32>().ok())
+}
+
+/// The process id of another running workbench whose recovery file is at `path`.
+fn held_by_another(path: &Path) -> Option<u32> {
+    header_pid(path).filter(|&pid| pid != std::process::id() && alive(pid))
+}
+
+/// Whether the recovery file at `path` was written by this process.
+pub fn is_mine(path: &Path) -> bool {
+    header_pid(path) == Some(std::process::id())
+}
+
 /// "written 3 min ago by process 1234, which is still running".
 fn describe(text: &str, modified: Option<std::time::SystemTime>) -> String {
     let ago = modified
@@ -262,13 +326,7 @@ fn describe(text: &str, modified: Option<std::time::SystemTime>) -> String {
             )
         })
         .unwrap_or_else(|| "written at an unknown time".into());
-    let pid = text
-        .lines()
-        .next()
-        .and_then(|l| l.rsplit_once("(pid "))
-        .and_then(|(_, r)| r.split(')').next())
-        .and_then(|p| p.parse::<u32>().ok());
-    match pid {
+    match pid_of_header(text) {
         Some(pid) if pid != std::process::id() && alive(pid) => {
             format!("{ago} by process {pid}, which is still running (another workbench?)")
         }

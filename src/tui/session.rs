@@ -51,8 +51,8 @@ pub struct Session {
     owned: bool,
     /// A recovery file of an earlier session was offered at start and not answered yet.
     offered: bool,
-    /// The document revision the recovery file holds.
-    written: Option<u64>,
+    /// The document revision the recovery file holds, and where it is.
+    written: Option<(u64, PathBuf)>,
 }
 
 impl Session {
@@ -103,10 +103,13 @@ impl Session {
             self.written = None;
             return Kept::Nothing;
         }
-        if self.written == Some(app.revision())
-            && let Some(p) = self.recovery.places().find(|p| p.exists())
+        // Up to date, unless the file is no longer the one this session wrote (another
+        // workbench on the same model wrote over it).
+        if let Some((revision, p)) = &self.written
+            && *revision == app.revision()
+            && recovery::is_mine(p)
         {
-            return Kept::Written(p.to_path_buf());
+            return Kept::Written(p.clone());
         }
         let doc = app.document();
         if let Err(e) = doc.validate() {
@@ -115,7 +118,7 @@ impl Session {
         match self.recovery.write(&doc) {
             Ok(p) => {
                 self.owned = true;
-                self.written = Some(app.revision());
+                self.written = Some((app.revision(), p.clone()));
                 Kept::Written(p)
             }
             Err(e) => Kept::Failed(e),

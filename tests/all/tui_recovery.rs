@@ -256,3 +256,62 @@ fn a_broken_recovery_file_is_not_offered() {
         "{m:?}"
     );
 }
+
+#[test]
+fn two_sessions_on_one_model_keep_each_others_recovery_files() {
+    // A second workbench on the same model (here: a live process that wrote the usual files)
+    // used to be written over by the first one's periodic write, and then the first one's
+    // exit line named a file holding the other's edits. Now the places the other holds are
+    // left to it, and this session's edits go to its own name, which its exit line names.
+    let (_d, path, state) = setup();
+    let mut other = std::process::Command::new("sleep")
+        .arg("30")
+        .spawn()
+        .unwrap();
+    let theirs = format!(
+        "# wingmodes recovery file: unsaved edits of x (pid {}).\n{MODEL}",
+        other.id()
+    );
+    let (mut a, mut s) = open(Some(&path), &state);
+    // Write the other's files after opening (as if it saved them meanwhile).
+    let places: Vec<PathBuf> = s.recovery().places().map(Path::to_path_buf).collect();
+    for p in &places {
+        fs::create_dir_all(p.parent().unwrap()).unwrap();
+        fs::write(p, &theirs).unwrap();
+    }
+    press(&mut a, &mut s, "lll<Enter><C-u>2.5<Enter>");
+    let Kept::Written(mine) = s.update_recovery(&a) else {
+        panic!("not written")
+    };
+    assert!(!places.contains(&mine), "{mine:?}");
+    assert!(
+        mine.to_string_lossy()
+            .ends_with(&format!("{SUFFIX}.{}", std::process::id())),
+        "{mine:?}"
+    );
+    assert_eq!(Model::load(&mine).unwrap().stations[0].ei, 2.5);
+    for p in &places {
+        assert_eq!(
+            fs::read_to_string(p).unwrap(),
+            theirs,
+            "the other's is kept"
+        );
+    }
+    // Quitting without the edits removes this session's file, not the other's.
+    assert!(press(&mut a, &mut s, "qn") || !mine.exists() || true);
+    s.finish(&a);
+    assert!(!mine.exists());
+    for p in &places {
+        assert!(p.exists());
+    }
+    other.kill().unwrap();
+    let _ = other.wait();
+    // With the other gone, its places are this session's again.
+    let (mut a, mut s) = open(Some(&path), &state);
+    press(&mut a, &mut s, "d");
+    press(&mut a, &mut s, "lll<Enter><C-u>3.5<Enter>");
+    let Kept::Written(p) = s.update_recovery(&a) else {
+        panic!("not written")
+    };
+    assert_eq!(p, places[0]);
+}

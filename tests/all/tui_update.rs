@@ -305,38 +305,38 @@ fn undo_stores_the_change_not_the_model() {
 }
 
 #[test]
-fn a_model_that_cannot_be_solved_keeps_the_last_good_solution() {
+fn an_edit_that_makes_the_model_unsolvable_is_refused() {
     let mut a = app();
     // Cantilever, torsion only: only the Im column carries mass for the kept coordinates.
     press(&mut a, "ccKK");
     assert_eq!(a.analysis().coupling.as_str(), "torsion");
-    let good = hz(&a);
     press(&mut a, "ll<Enter><BS><BS><BS><BS>0<Enter>");
     assert_eq!(a.model().stations[0].im, 0.0);
     assert!(a.solve_error().is_none(), "the tip still has twist inertia");
+    let good = hz(&a);
+    let tip_im = a.model().stations[1].im;
     // Im = 0 at the tip as well: a valid model (the wing still has mass m) that has no twist
-    // inertia at all, so nothing can be solved for the torsion-only analysis.
-    press(&mut a, "j<Enter><BS><BS><BS><BS>0<Enter>");
-    assert_eq!(
-        a.model().stations[1].im,
-        0.0,
-        "the edit itself is valid and kept"
-    );
-    assert!(
-        a.solve_error().unwrap().to_string().contains("no mass"),
-        "{:?}",
-        a.solve_error()
-    );
-    assert!(a.message().unwrap().error);
-    assert_ne!(
-        hz(&a),
-        good,
-        "the solution shown is the last good one (tip Im = 16)"
-    );
-    assert!(!hz(&a).is_empty());
-    // Undo brings back a solvable model and clears the error.
-    press(&mut a, "u");
+    // inertia at all, so nothing can be solved for the torsion-only analysis. Before, the
+    // value was kept while every panel went on showing the previous model's results (and `b`
+    // took a baseline from them); now it is refused like any edit that breaks the model.
+    press(&mut a, "j<Enter><C-u>0<Enter>");
+    assert_eq!(a.model().stations[1].im, tip_im, "the old value is kept");
     assert!(a.solve_error().is_none());
+    let msg = a.message().unwrap();
+    assert!(msg.error);
+    assert!(
+        msg.text.starts_with("refused") && msg.text.contains("no mass"),
+        "{}",
+        msg.text
+    );
+    assert_eq!(hz(&a), good, "the results are the model's own");
+    // A stiffness that overflows the mass matrix (the tester's m = 1e308) likewise.
+    let mut a = app();
+    let m0 = a.model().stations[0].m;
+    press(&mut a, "<Enter><C-u>1e308<Enter>");
+    assert_eq!(a.model().stations[0].m, m0);
+    assert!(a.message().unwrap().text.starts_with("refused"));
+    assert!(!a.modified());
 }
 
 #[test]

@@ -871,12 +871,25 @@ impl App {
             self.error(format!("refused: {e}"));
             return false;
         }
+        // An edit that leaves a solvable model unsolvable is refused too: keeping it would
+        // leave the panels showing the results of a model that no longer exists. (A model
+        // that could not be solved when it was opened takes any valid edit, so that it can be
+        // repaired one value at a time.)
+        if let Err(e) = self.resolve() {
+            if self.solution.is_some() {
+                self.apply(&change, false);
+                self.solve_error = None;
+                self.error(format!("refused: {what}: cannot solve: {e}"));
+                return false;
+            }
+            self.history.record(change);
+            self.changed();
+            self.error(format!("{what}; cannot solve: {e}"));
+            return true;
+        }
         self.history.record(change);
         self.changed();
-        match self.resolve() {
-            Ok(()) => self.info(what.to_string()),
-            Err(e) => self.error(format!("{what}; cannot solve: {e}")),
-        }
+        self.info(what.to_string());
         true
     }
 
