@@ -297,8 +297,8 @@ fn two_sessions_on_one_model_keep_each_others_recovery_files() {
             "the other's is kept"
         );
     }
-    // Quitting without the edits removes this session's file, not the other's.
-    assert!(press(&mut a, &mut s, "qn") || !mine.exists() || true);
+    // The end of the session (quit without the edits) removes this session's file, not the
+    // other's.
     s.finish(&a);
     assert!(!mine.exists());
     for p in &places {
