@@ -159,6 +159,11 @@ impl Sampled {
     pub fn layout(&self) -> Layout {
         self.layout
     }
+
+    /// `Y_i(ξ_p)`, `d²Y_i/dξ²(ξ_p)`, `Ψ_j(ξ_p)`, `dΨ_j/dξ(ξ_p)`: points × functions.
+    pub fn columns(&self) -> [&DMatrix<f64>; 4] {
+        [&self.y, &self.y_d2, &self.phi, &self.phi_d1]
+    }
 }
 
 /// Full (unreduced) matrices of the energy equations.

@@ -56,6 +56,8 @@
 //! | [`determinant`] | `D(ω)` by LU and by the tridiagonal/Sturm route; sweeps and roots |
 //! | [`roots`] | Brent, bisection and Newton for scalar roots |
 //! | [`shapes`] | mode shapes and nodes |
+//! | [`tracking`] | which mode is which across edits: mass-weighted MAC and an optimal assignment |
+//! | [`sensitivity`] | the logarithmic sensitivity of a frequency to every mass and stiffness value |
 //! | [`solver`] | one call from a model to its modes |
 //! | [`exact`] | closed-form references (uniform beams, appendix C, mass-coupled cantilever) |
 //! | [`reference`] | the finite-element reference for any wing (Richardson-extrapolated) |
@@ -81,8 +83,10 @@ pub mod quadrature;
 pub mod reference;
 pub mod report;
 pub mod roots;
+pub mod sensitivity;
 pub mod shapes;
 pub mod solver;
+pub mod tracking;
 #[cfg(feature = "tui")]
 pub mod tui;
 pub mod units;

@@ -55,6 +55,8 @@ enum Command {
     Flutter(FlutterArgs),
     /// Replay keys in the workbench headlessly and print the final frame.
     Render(RenderArgs),
+    /// Match the modes of a model to those of a baseline (mass-weighted MAC) and show the change.
+    Compare(CompareArgs),
 }
 
 /// Analysis options shared by the commands; each overrides the model's `analysis` block.
@@ -90,6 +92,22 @@ pub struct SolveArgs {
     /// With --json: add each mode's shape at 101 stations.
     #[arg(long)]
     pub shapes: bool,
+    /// With --json: add to each elastic mode the logarithmic sensitivity (p/f)(df/dp) of its
+    /// frequency to every station, point-mass, fuselage and spring value.
+    #[arg(long, requires = "json")]
+    pub sensitivities: bool,
+}
+
+/// `compare BASE NEW`: the analysis flags apply to both models.
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// The baseline model file.
+    pub baseline: PathBuf,
+    #[command(flatten)]
+    pub analysis: AnalysisArgs,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args, Debug)]
@@ -173,6 +191,7 @@ fn main() -> ExitCode {
         Some(Command::Converge(a)) => cli::converge::run(&a),
         Some(Command::Flutter(a)) => cli::flutter::run(&a),
         Some(Command::Render(a)) => cli::render::run(&a),
+        Some(Command::Compare(a)) => cli::compare::run(&a),
         None => cli::workbench::run(cli.model.as_deref(), cli.ascii),
     };
     match result {

@@ -127,6 +127,7 @@ pub enum Warning {
 pub struct Solution {
     analysis: Analysis,
     basis: Arc<Basis>,
+    sampled: Arc<Sampled>,
     system: System,
     reduction: Reduction,
     pencil: Pencil,
@@ -149,6 +150,11 @@ impl Solution {
     /// The functions of the expansion.
     pub fn basis(&self) -> &Basis {
         &self.basis
+    }
+
+    /// The basis sampled at the quadrature points the matrices were assembled on.
+    pub fn sampled(&self) -> &Sampled {
+        &self.sampled
     }
 
     /// The full matrices `M`, `K` over `q`.
@@ -253,11 +259,20 @@ impl Solution {
 pub struct Solver {
     basis: Option<Arc<Basis>>,
     sampled: Option<(Arc<Basis>, Arc<Sampled>)>,
+    frozen: bool,
 }
 
 impl Solver {
     pub fn new() -> Solver {
         Solver::default()
+    }
+
+    /// Keep the basis of the last solve while its kind and term counts stay, even when the
+    /// enrichment would change (an edit of EI, GJ or a point mass's position): the frequencies
+    /// are then those of a fixed Ritz basis, as the finite-difference checks of the
+    /// sensitivities need (`docs/method.md` §"Sensitivities").
+    pub fn set_frozen(&mut self, frozen: bool) {
+        self.frozen = frozen;
     }
 
     fn basis(&mut self, model: &Model, a: &Analysis) -> Arc<Basis> {
@@ -269,7 +284,7 @@ impl Solver {
         if let Some(b) = &self.basis
             && b.kind() == a.basis
             && b.cantilever_counts() == (n, m)
-            && *b.enrichment() == enrichment
+            && (self.frozen || *b.enrichment() == enrichment)
         {
             return b.clone();
         }
@@ -360,6 +375,7 @@ impl Solver {
         Ok(Solution {
             analysis: *analysis,
             basis,
+            sampled,
             system,
             reduction: red,
             pencil,

@@ -1,5 +1,6 @@
 //! The subcommands. Each loads a model, calls the library, and formats the result.
 
+pub mod compare;
 pub mod converge;
 pub mod flutter;
 pub mod render;

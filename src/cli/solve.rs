@@ -6,6 +6,7 @@ use std::fmt::Write;
 
 use serde_json::json;
 use wingmodes::estimate::{self, Estimates, Pairing};
+use wingmodes::sensitivity::{self, Sensitivities};
 use wingmodes::shapes;
 use wingmodes::units::hz;
 
@@ -50,7 +51,10 @@ pub fn run(args: &SolveArgs) -> Result<(), Failure> {
     let sol = super::solve(&l)?;
     let est = estimates(&l, &sol);
     if args.json {
-        return emit(&format!("{}\n", to_json(&l, &sol, &est, args.shapes)));
+        return emit(&format!(
+            "{}\n",
+            to_json(&l, &sol, &est, args.shapes, args.sensitivities)
+        ));
     }
     let mut out = String::new();
     writeln!(out, "{}", header(&l, Some(&sol))).ok();
@@ -138,6 +142,7 @@ fn to_json(
     sol: &wingmodes::Solution,
     est: &Estimated,
     with_shapes: bool,
+    with_sensitivities: bool,
 ) -> serde_json::Value {
     let modes: Vec<serde_json::Value> = sol
         .modes()
@@ -168,6 +173,9 @@ fn to_json(
                 let s = sol.shape(i, 101);
                 v["shape"] = json!({ "x": s.x, "y": s.y, "phi": s.phi });
             }
+            if with_sensitivities && let Some(s) = sensitivity::of_mode(&l.model, sol, i) {
+                sensitivities_json(&l.model, &s, &mut v);
+            }
             v
         })
         .collect();
@@ -186,4 +194,28 @@ fn to_json(
         "warnings": warnings,
         "modes": modes,
     })
+}
+
+/// The sensitivities of one mode, added to its JSON object: per station (0-based, as in
+/// messages), per point mass, the fuselage and the suspension spring.
+fn sensitivities_json(model: &wingmodes::Model, s: &Sensitivities, v: &mut serde_json::Value) {
+    v["sensitivities"] = s
+        .stations
+        .iter()
+        .enumerate()
+        .map(|(i, x)| json!({ "station": i, "m": x.m, "me": x.me, "Im": x.im, "EI": x.ei, "GJ": x.gj }))
+        .collect();
+    v["point_masses"] = s
+        .point_masses
+        .iter()
+        .zip(&model.point_masses)
+        .map(|(x, p)| json!({ "name": p.name, "mass": x.mass, "me": x.me, "Im": x.im }))
+        .collect();
+    v["fuselage"] = json!({
+        "mass": s.fuselage_mass,
+        "pitch_inertia": s.fuselage_pitch_inertia,
+        "roll_inertia": s.fuselage_roll_inertia,
+    });
+    v["suspension"] = json!({ "stiffness": s.suspension_stiffness });
+    v["sensitivity_sums"] = json!({ "stiffness": s.stiffness_sum(), "mass": s.mass_sum() });
 }

@@ -28,6 +28,8 @@ mod readme;
 mod reference_cases;
 mod reference_fem;
 mod repros;
+mod sensitivity;
+mod tracking;
 mod tui_pty;
 mod tui_recovery;
 mod tui_saving;

@@ -1,0 +1,113 @@
+//! `wingmodes compare BASE NEW`: the modes of NEW matched to those of BASE by the
+//! mass-weighted modal assurance criterion and an optimal one-to-one assignment
+//! (`wingmodes::tracking`, `docs/method.md` §"Mode tracking"), with the change of each matched
+//! frequency.
+
+use std::fmt::Write;
+
+use serde_json::json;
+use wingmodes::tracking::{Baseline, MIN_MAC, Tracking};
+
+use super::{Failure, Loaded, emit, header, load, sig};
+use crate::CompareArgs;
+
+pub fn run(args: &CompareArgs) -> Result<(), Failure> {
+    let mut base_args = args.analysis.clone();
+    base_args.model = args.baseline.clone();
+    let base = load(&base_args)?;
+    let new = load(&args.analysis)?;
+    let base_sol = super::solve(&base)?;
+    let new_sol = super::solve(&new)?;
+    let tracking = Baseline::of(&base.model, &base_sol).track(&new.model, &new_sol);
+    if args.json {
+        return emit(&format!("{}\n", to_json(&base, &new, &new_sol, &tracking)));
+    }
+    let mut out = String::new();
+    writeln!(out, "baseline {}", header(&base, Some(&base_sol))).ok();
+    writeln!(out, "{}", header(&new, Some(&new_sol))).ok();
+    if let Some(why) = tracking.not_compared {
+        writeln!(out, "{why}").ok();
+        return emit(&out);
+    }
+    writeln!(
+        out,
+        "{:>5} {:>12}  {:<12} {:>5} {:>12} {:>9} {:>6}",
+        "mode", "Hz", "content", "base", "base Hz", "change", "MAC"
+    )
+    .ok();
+    for (m, t) in new_sol.modes().iter().zip(&tracking.modes) {
+        let content = if m.rigid {
+            "rigid".to_string()
+        } else {
+            format!(
+                "{} {:.0}%",
+                m.content(),
+                100.0 * m.bending_fraction.max(1.0 - m.bending_fraction)
+            )
+        };
+        let (bn, bhz) = match (t.baseline_n, t.baseline_hz) {
+            (Some(n), Some(h)) => (
+                format!("{n}{}", if t.swapped { "*" } else { "" }),
+                sig(h, 6),
+            ),
+            _ => ("-".into(), "-".into()),
+        };
+        let delta = t.delta_pct.map_or("-".to_string(), |d| format!("{d:+.2}%"));
+        let mac = t.mac.map_or("-".to_string(), |v| format!("{v:.3}"));
+        writeln!(
+            out,
+            "{:>5} {:>12}  {:<12} {:>5} {:>12} {:>9} {:>6}",
+            m.n,
+            sig(m.hz(), 6),
+            content,
+            bn,
+            bhz,
+            delta,
+            mac
+        )
+        .ok();
+    }
+    writeln!(
+        out,
+        "base: the baseline mode matched (mass-weighted MAC, one to one; * = the modes changed order; - = no match above MAC {MIN_MAC})"
+    )
+    .ok();
+    emit(&out)
+}
+
+fn to_json(
+    base: &Loaded,
+    new: &Loaded,
+    sol: &wingmodes::Solution,
+    t: &Tracking,
+) -> serde_json::Value {
+    let modes: Vec<serde_json::Value> = sol
+        .modes()
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let tr = t.get(i);
+            json!({
+                "n": m.n,
+                "frequency_hz": m.hz(),
+                "rigid": m.rigid,
+                "content": m.content(),
+                "baseline_n": tr.and_then(|x| x.baseline_n),
+                "baseline_frequency_hz": tr.and_then(|x| x.baseline_hz),
+                "delta_pct": tr.and_then(|x| x.delta_pct),
+                "mac": tr.and_then(|x| x.mac),
+                "swapped": tr.is_some_and(|x| x.swapped),
+            })
+        })
+        .collect();
+    json!({
+        "baseline": base.model.name,
+        "model": new.model.name,
+        "case": new.analysis.case.as_str(),
+        "coupling": new.analysis.coupling.as_str(),
+        "compared": t.not_compared.is_none(),
+        "not_compared": t.not_compared.map(|w| w.to_string()),
+        "min_mac": MIN_MAC,
+        "modes": modes,
+    })
+}

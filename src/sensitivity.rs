@@ -1,0 +1,202 @@
+//! Sensitivities of a natural frequency to every mass and stiffness value of the model
+//! (`docs/method.md` §"Sensitivities").
+//!
+//! For an elastic mode with eigenvector `q` (any scale) and `λ = ω² = qᵀKq / qᵀMq`, the
+//! derivative with respect to a value `p` on which `K` and `M` depend, the basis held fixed, is
+//! `dλ/dp = qᵀ(∂K/∂p − λ ∂M/∂p)q / qᵀMq`; the logarithmic sensitivity reported is
+//! `(p/ω)(∂ω/∂p) = (p / 2λ) dλ/dp`. A station's value enters the assembly through the linear
+//! interpolation between stations, so `∂M/∂m_k` is the quadrature of the hat function of station
+//! `k` over its two neighbouring intervals, and the derivative needs only the mode's values at
+//! the quadrature points: O(points) once the mode is sampled.
+//!
+//! `K` is linear and homogeneous in the stiffness values (EI, GJ, the suspension spring) and `M`
+//! in the mass values (m, me, Im, point masses' mass, me and Im, the fuselage's mass and
+//! inertias), so by Euler's theorem the stiffness sensitivities sum to +½ and the mass
+//! sensitivities to −½: [`Sensitivities::stiffness_sum`], [`Sensitivities::mass_sum`].
+
+use nalgebra::DVector;
+
+use crate::assembly::{Layout, root_functionals};
+use crate::basis::Jet;
+use crate::model::{Case, Model};
+
+/// The Rayleigh quotient `qᵀKq / qᵀMq` of a mode from its sensitivities' energies is ω²; it is
+/// returned by [`rayleigh`] so that a test can hold it against the eigenvalue.
+pub fn rayleigh(model: &Model, sol: &Solution, i: usize) -> Option<f64> {
+    let q = &sol.modes().get(i)?.q;
+    let _ = model;
+    let sys = sol.system();
+    let (m, k) = (q.dot(&(sys.m() * q)), q.dot(&(sys.k() * q)));
+    (m > 0.0).then(|| k / m)
+}
+use crate::solver::Solution;
+
+/// The sensitivities of one station's values.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StationSensitivity {
+    pub m: f64,
+    pub me: f64,
+    pub im: f64,
+    pub ei: f64,
+    pub gj: f64,
+}
+
+/// The sensitivities of one point mass's values.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PointMassSensitivity {
+    pub mass: f64,
+    pub me: f64,
+    pub im: f64,
+}
+
+/// Every logarithmic sensitivity `(p/ω)(∂ω/∂p)` of one mode's frequency.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Sensitivities {
+    /// One per station row, in the model's order.
+    pub stations: Vec<StationSensitivity>,
+    /// One per point mass, in the model's order.
+    pub point_masses: Vec<PointMassSensitivity>,
+    /// The fuselage's mass (its offset `e` held), pitch inertia and roll inertia.
+    pub fuselage_mass: f64,
+    pub fuselage_pitch_inertia: f64,
+    pub fuselage_roll_inertia: f64,
+    /// The suspension spring's stiffness (0 where it does not act: outside the symmetric case).
+    pub suspension_stiffness: f64,
+}
+
+impl Sensitivities {
+    /// Σ over every stiffness value (EI, GJ, spring): +½ by Euler's theorem.
+    pub fn stiffness_sum(&self) -> f64 {
+        self.stations.iter().map(|s| s.ei + s.gj).sum::<f64>() + self.suspension_stiffness
+    }
+
+    /// Σ over every mass value: −½ by Euler's theorem.
+    pub fn mass_sum(&self) -> f64 {
+        self.stations.iter().map(|s| s.m + s.me + s.im).sum::<f64>()
+            + self
+                .point_masses
+                .iter()
+                .map(|p| p.mass + p.me + p.im)
+                .sum::<f64>()
+            + self.fuselage_mass
+            + self.fuselage_pitch_inertia
+            + self.fuselage_roll_inertia
+    }
+}
+
+/// The sensitivities of mode `i` (0-based) of `sol`, a solution of `model`; `None` for a rigid
+/// mode (its frequency is 0) or an index out of range.
+///
+/// The energies `qᵀKq` and `qᵀMq` are summed from the same per-point terms as their derivatives
+/// (the quadrature form the assembly evaluates, the point masses, the fuselage, the spring), so
+/// that the result is the exact derivative of the Rayleigh quotient of the discrete model; the
+/// eigenvector's own rounding (large in a nearly dependent enriched basis at high modes) then
+/// does not spoil the Euler sums.
+pub fn of_mode(model: &Model, sol: &Solution, i: usize) -> Option<Sensitivities> {
+    let mode = sol.modes().get(i)?;
+    if mode.rigid {
+        return None;
+    }
+    let q = &mode.q;
+    let layout = sol.layout();
+    let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+    let qd = q.rows(0, nd).into_owned();
+    let qt = q.rows(nd, nt).into_owned();
+    let sampled = sol.sampled();
+    let [y, y2, p, p1] = sampled.columns();
+    let (vy, vy2, vp, vp1): (DVector<f64>, DVector<f64>, DVector<f64>, DVector<f64>) =
+        (y * &qd, y2 * &qd, p * &qt, p1 * &qt);
+    let rule = sampled.rule();
+    let l = model.semispan;
+    let st = &model.stations;
+    // ∂(qᵀMq)/∂p (m, me, Im) and ∂(qᵀKq)/∂p (EI, GJ) for each station k: Σ_p w_p h_k(ξ_p) f_p.
+    let mut acc = vec![[0.0f64; 5]; st.len()];
+    for (pi, (&(k, xi), &w)) in rule.intervals().iter().zip(rule.weights()).enumerate() {
+        let (a, b) = (st[k].x, st[k + 1].x);
+        let t = (xi - a) / (b - a);
+        let f = [
+            l * vy[pi] * vy[pi],
+            l * 2.0 * vy[pi] * vp[pi],
+            l * vp[pi] * vp[pi],
+            vy2[pi] * vy2[pi] / (l * l * l),
+            vp1[pi] * vp1[pi] / l,
+        ];
+        for (j, fj) in f.iter().enumerate() {
+            acc[k][j] += w * (1.0 - t) * fj;
+            acc[k + 1][j] += w * t * fj;
+        }
+    }
+    // p · ∂(energy)/∂p, not yet divided by the energy.
+    let stations: Vec<StationSensitivity> = st
+        .iter()
+        .zip(&acc)
+        .map(|(s, a)| StationSensitivity {
+            m: s.m * a[0],
+            me: s.me * a[1],
+            im: s.im * a[2],
+            ei: s.ei * a[3],
+            gj: s.gj * a[4],
+        })
+        .collect();
+    let basis = sol.basis();
+    let mut yr = vec![Jet::default(); nd];
+    let mut pr = vec![Jet::default(); nt];
+    let point_masses: Vec<PointMassSensitivity> = model
+        .point_masses
+        .iter()
+        .map(|pm| {
+            basis.deflection_row(pm.x, &mut yr);
+            basis.twist_row(pm.x, &mut pr);
+            let yc: f64 = yr.iter().zip(qd.iter()).map(|(j, c)| j.v * c).sum();
+            let pc: f64 = pr.iter().zip(qt.iter()).map(|(j, c)| j.v * c).sum();
+            PointMassSensitivity {
+                mass: pm.mass * yc * yc,
+                me: pm.me * 2.0 * yc * pc,
+                im: pm.im * pc * pc,
+            }
+        })
+        .collect();
+    let [h, theta, roll] = root_functionals(model, layout);
+    let f = |sp: &Vec<(usize, f64)>| sp.iter().map(|&(i, v)| v * q[i]).sum::<f64>();
+    let (h, th, ro) = (f(&h), f(&theta), f(&roll));
+    let fus = &model.fuselage;
+    let sp = &model.suspension;
+    let spring = if sol.analysis().case == Case::Symmetric && sp.stiffness != 0.0 {
+        let g = q[Layout::A0] + sp.e / model.sweep().cos() * q[layout.b0()];
+        sp.stiffness * g * g
+    } else {
+        0.0
+    };
+    let mut s = Sensitivities {
+        stations,
+        point_masses,
+        fuselage_mass: fus.mass * (h * h + 2.0 * fus.e * h * th),
+        fuselage_pitch_inertia: fus.pitch_inertia * th * th,
+        fuselage_roll_inertia: fus.roll_inertia * ro * ro,
+        suspension_stiffness: spring,
+    };
+    // By homogeneity these sums are qᵀMq and qᵀKq themselves.
+    let (qmq, qkq) = (s.mass_sum(), s.stiffness_sum());
+    if !(qmq > 0.0 && qkq > 0.0 && qmq.is_finite() && qkq.is_finite()) {
+        return None;
+    }
+    // (p/2λ) dλ/dp = p ∂(qᵀKq)/∂p / (2 qᵀKq) − p ∂(qᵀMq)/∂p / (2 qᵀMq).
+    let (ks, ms) = (0.5 / qkq, -0.5 / qmq);
+    for x in &mut s.stations {
+        x.m *= ms;
+        x.me *= ms;
+        x.im *= ms;
+        x.ei *= ks;
+        x.gj *= ks;
+    }
+    for x in &mut s.point_masses {
+        x.mass *= ms;
+        x.me *= ms;
+        x.im *= ms;
+    }
+    s.fuselage_mass *= ms;
+    s.fuselage_pitch_inertia *= ms;
+    s.fuselage_roll_inertia *= ms;
+    s.suspension_stiffness *= ks;
+    Some(s)
+}

@@ -1,0 +1,479 @@
+//! Mode tracking: which mode of a new solution is which mode of a baseline
+//! (`docs/method.md` §"Mode tracking").
+//!
+//! Every mode is sampled on a fixed grid of ξ (the baseline's: equally spaced points plus the
+//! baseline's point masses) together with its root motion `(h, θ, Φ)`, and two modes are compared
+//! by the modal assurance criterion in the *baseline's* kinetic-energy inner product: the
+//! distributed `m`, `me`, `Im` (trapezoidal on the grid), the point masses at their stations
+//! and the fuselage through the root motion. That makes the comparison independent of the
+//! basis, the term counts and even the model (a stick model with no distributed mass still has
+//! its point masses and fuselage). The modes are then assigned one to one, maximizing the sum
+//! of MACs (Kuhn–Munkres), rigid modes among rigid modes only; a pair below [`MIN_MAC`] is no
+//! match.
+
+use nalgebra::DMatrix;
+
+use crate::assembly::root_functionals;
+use crate::basis::Jet;
+use crate::model::{Case, Coupling, Model};
+use crate::solver::Solution;
+
+/// Equally spaced points of the comparison grid, root and tip included.
+pub const GRID_POINTS: usize = 201;
+
+/// A pair whose MAC is not above this is no match. The baseline's modes are orthogonal in its
+/// mass, so by Bessel's inequality the MACs of one mode with all of them sum to at most 1
+/// (up to the sampling): above ½, at most one baseline mode can claim it, and it is more like
+/// that mode than unlike. At or below ½ the mode is a mixture with no majority partner, and a
+/// Δ% would compare different things.
+pub const MIN_MAC: f64 = 0.5;
+
+/// Below this MAC a match is shown with its MAC (the shapes changed noticeably).
+pub const SHOW_MAC_BELOW: f64 = 0.9;
+
+/// The comparison grid and the baseline's kinetic-energy weights on it.
+#[derive(Debug, Clone)]
+pub struct Grid {
+    /// ξ of the samples.
+    x: Vec<f64>,
+    /// Per grid point: `(m, me, Im)` × trapezoidal weight × L.
+    wing: Vec<[f64; 3]>,
+    /// Per point mass: its grid index and `(mass, me, Im)`.
+    points: Vec<(usize, [f64; 3])>,
+    /// The fuselage: `(mass, mass·e, pitch inertia, roll inertia)`, acting on `(h, θ, Φ)`.
+    fuselage: [f64; 4],
+}
+
+impl Grid {
+    /// The grid and weights of a (validated) model.
+    pub fn of(model: &Model) -> Grid {
+        let mut x: Vec<f64> = (0..GRID_POINTS)
+            .map(|i| i as f64 / (GRID_POINTS - 1) as f64)
+            .chain(model.point_masses.iter().map(|p| p.x))
+            .collect();
+        x.sort_by(f64::total_cmp);
+        x.dedup();
+        let st = &model.stations;
+        let props = |xi: f64| -> [f64; 3] {
+            // The interval holding ξ (binary search; a step's two rows share an x).
+            let k = st
+                .partition_point(|s| s.x <= xi)
+                .saturating_sub(1)
+                .min(st.len() - 2);
+            let (a, b) = (&st[k], &st[k + 1]);
+            let t = if b.x > a.x {
+                ((xi - a.x) / (b.x - a.x)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let s = a.lerp(b, t);
+            [s.m, s.me, s.im]
+        };
+        let n = x.len();
+        let wing = (0..n)
+            .map(|i| {
+                let left = if i > 0 { x[i] - x[i - 1] } else { 0.0 };
+                let right = if i + 1 < n { x[i + 1] - x[i] } else { 0.0 };
+                let w = 0.5 * (left + right) * model.semispan;
+                props(x[i]).map(|v| v * w)
+            })
+            .collect();
+        let points = model
+            .point_masses
+            .iter()
+            .filter_map(|p| {
+                let i = x.iter().position(|&v| v == p.x)?;
+                Some((i, [p.mass, p.me, p.im]))
+            })
+            .collect();
+        let f = &model.fuselage;
+        Grid {
+            x,
+            wing,
+            points,
+            fuselage: [f.mass, f.mass * f.e, f.pitch_inertia, f.roll_inertia],
+        }
+    }
+
+    /// The ξ of the samples.
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The kinetic-energy inner product of two sampled modes.
+    fn dot(&self, a: &Sample, b: &Sample) -> f64 {
+        let form = |w: &[f64; 3], i: usize| {
+            w[0] * a.y[i] * b.y[i]
+                + w[1] * (a.y[i] * b.phi[i] + a.phi[i] * b.y[i])
+                + w[2] * a.phi[i] * b.phi[i]
+        };
+        let wing: f64 = self.wing.iter().enumerate().map(|(i, w)| form(w, i)).sum();
+        let points: f64 = self.points.iter().map(|(i, w)| form(w, *i)).sum();
+        let [mf, mfe, ip, ir] = self.fuselage;
+        let ([ha, ta, pa], [hb, tb, pb]) = (a.root, b.root);
+        let fus = mf * ha * hb + mfe * (ha * tb + ta * hb) + ip * ta * tb + ir * pa * pb;
+        wing + points + fus
+    }
+
+    /// The modal assurance criterion `(aᵀWb)² / ((aᵀWa)(bᵀWb))`, 0 when either mode has no
+    /// kinetic energy in the form.
+    pub fn mac(&self, a: &Sample, b: &Sample) -> f64 {
+        let (ab, aa, bb) = (self.dot(a, b), self.dot(a, a), self.dot(b, b));
+        if aa > 0.0 && bb > 0.0 && (ab * ab).is_finite() {
+            (ab * ab / (aa * bb)).min(1.0)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// One mode sampled on a grid: deflection and twist at the grid's ξ and the root motion
+/// `(h, θ, Φ)` (heave, pitch and roll of the fuselage).
+#[derive(Debug, Clone)]
+pub struct Sample {
+    pub y: Vec<f64>,
+    pub phi: Vec<f64>,
+    pub root: [f64; 3],
+}
+
+/// Every mode of a solution sampled on `x`: the basis rows are evaluated once per point, then
+/// each mode is a matrix product.
+pub fn sample(model: &Model, sol: &Solution, x: &[f64]) -> Vec<Sample> {
+    let basis = sol.basis();
+    let layout = sol.layout();
+    let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+    let np = x.len();
+    let mut yb = DMatrix::zeros(np, nd);
+    let mut pb = DMatrix::zeros(np, nt);
+    let mut yr = vec![Jet::default(); nd];
+    let mut pr = vec![Jet::default(); nt];
+    for (p, &xi) in x.iter().enumerate() {
+        basis.deflection_row(xi, &mut yr);
+        basis.twist_row(xi, &mut pr);
+        for (i, j) in yr.iter().enumerate() {
+            yb[(p, i)] = j.v;
+        }
+        for (i, j) in pr.iter().enumerate() {
+            pb[(p, i)] = j.v;
+        }
+    }
+    let modes = sol.modes();
+    let qd = DMatrix::from_fn(nd, modes.len(), |i, k| modes[k].q[i]);
+    let qt = DMatrix::from_fn(nt, modes.len(), |i, k| modes[k].q[nd + i]);
+    let ys = yb * qd;
+    let ps = pb * qt;
+    let root = root_functionals(model, layout);
+    modes
+        .iter()
+        .enumerate()
+        .map(|(k, m)| {
+            let f = |sp: &Vec<(usize, f64)>| sp.iter().map(|&(i, v)| v * m.q[i]).sum::<f64>();
+            Sample {
+                y: ys.column(k).iter().copied().collect(),
+                phi: ps.column(k).iter().copied().collect(),
+                root: [f(&root[0]), f(&root[1]), f(&root[2])],
+            }
+        })
+        .collect()
+}
+
+/// Why a solution is not compared with the baseline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NotCompared {
+    /// The baseline was solved for another root case.
+    Case { baseline: Case, now: Case },
+    /// The baseline was solved with another coupling.
+    Coupling { baseline: Coupling, now: Coupling },
+}
+
+impl std::fmt::Display for NotCompared {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NotCompared::Case { baseline, now } => {
+                write!(f, "baseline is {baseline}, now {now}: not compared")
+            }
+            NotCompared::Coupling { baseline, now } => {
+                write!(f, "baseline is {baseline}, now {now}: not compared")
+            }
+        }
+    }
+}
+
+/// A baseline: its modes sampled on its grid, with its frequencies and case.
+#[derive(Debug, Clone)]
+pub struct Baseline {
+    case: Case,
+    coupling: Coupling,
+    grid: Grid,
+    samples: Vec<Sample>,
+    hz: Vec<f64>,
+    rigid: Vec<bool>,
+}
+
+/// The match of one mode of the new solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tracked {
+    /// The mode's own number (1-based, as in the solution).
+    pub n: usize,
+    /// Its frequency, Hz.
+    pub hz: f64,
+    pub rigid: bool,
+    /// The baseline mode it matches (1-based), when one does (MAC above [`MIN_MAC`]).
+    pub baseline_n: Option<usize>,
+    pub baseline_hz: Option<f64>,
+    /// `100 (f − f_base)/f_base` for a matched elastic mode.
+    pub delta_pct: Option<f64>,
+    /// The MAC of the match.
+    pub mac: Option<f64>,
+    /// Matched to a baseline mode of another number (the modes changed order).
+    pub swapped: bool,
+}
+
+/// A new solution's modes against a baseline.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tracking {
+    /// One per mode of the new solution, in its order (empty when not compared).
+    pub modes: Vec<Tracked>,
+    /// Why nothing was compared, if so.
+    pub not_compared: Option<NotCompared>,
+}
+
+impl Tracking {
+    /// The match of mode `i` (0-based), if compared.
+    pub fn get(&self, i: usize) -> Option<&Tracked> {
+        self.modes.get(i)
+    }
+}
+
+impl Baseline {
+    /// The baseline of a solution of `model`.
+    pub fn of(model: &Model, sol: &Solution) -> Baseline {
+        let grid = Grid::of(model);
+        let samples = sample(model, sol, grid.x());
+        let a = sol.analysis();
+        Baseline {
+            case: a.case,
+            coupling: a.coupling,
+            grid,
+            samples,
+            hz: sol.modes().iter().map(|m| m.hz()).collect(),
+            rigid: sol.modes().iter().map(|m| m.rigid).collect(),
+        }
+    }
+
+    /// The baseline's frequencies, Hz, by mode index.
+    pub fn hz(&self) -> &[f64] {
+        &self.hz
+    }
+
+    pub fn case(&self) -> Case {
+        self.case
+    }
+
+    pub fn coupling(&self) -> Coupling {
+        self.coupling
+    }
+
+    /// Match the modes of `sol` (a solution of `model`) to the baseline's.
+    pub fn track(&self, model: &Model, sol: &Solution) -> Tracking {
+        let a = sol.analysis();
+        let not = if a.case != self.case {
+            Some(NotCompared::Case {
+                baseline: self.case,
+                now: a.case,
+            })
+        } else if a.coupling != self.coupling {
+            Some(NotCompared::Coupling {
+                baseline: self.coupling,
+                now: a.coupling,
+            })
+        } else {
+            None
+        };
+        if let Some(why) = not {
+            return Tracking {
+                modes: Vec::new(),
+                not_compared: Some(why),
+            };
+        }
+        let now = sample(model, sol, self.grid.x());
+        let modes = sol.modes();
+        let mut out: Vec<Tracked> = modes
+            .iter()
+            .map(|m| Tracked {
+                n: m.n,
+                hz: m.hz(),
+                rigid: m.rigid,
+                baseline_n: None,
+                baseline_hz: None,
+                delta_pct: None,
+                mac: None,
+                swapped: false,
+            })
+            .collect();
+        for rigid in [true, false] {
+            let mine: Vec<usize> = (0..modes.len())
+                .filter(|&i| modes[i].rigid == rigid)
+                .collect();
+            let theirs: Vec<usize> = (0..self.hz.len())
+                .filter(|&j| self.rigid[j] == rigid)
+                .collect();
+            if mine.is_empty() || theirs.is_empty() {
+                continue;
+            }
+            let macs = DMatrix::from_fn(mine.len(), theirs.len(), |r, c| {
+                self.grid.mac(&now[mine[r]], &self.samples[theirs[c]])
+            });
+            for (r, c) in assign(&macs) {
+                let mac = macs[(r, c)];
+                if mac.is_nan() || mac <= MIN_MAC {
+                    continue;
+                }
+                let (i, j) = (mine[r], theirs[c]);
+                let t = &mut out[i];
+                let b = self.hz[j];
+                t.baseline_n = Some(j + 1);
+                t.baseline_hz = Some(b);
+                t.mac = Some(mac);
+                t.swapped = j != i;
+                t.delta_pct = (!rigid && b > 0.0)
+                    .then(|| 100.0 * (t.hz - b) / b)
+                    .filter(|d| d.is_finite());
+            }
+        }
+        Tracking {
+            modes: out,
+            not_compared: None,
+        }
+    }
+}
+
+/// The one-to-one assignment of rows to columns that maximizes the sum of `score` (the
+/// Kuhn–Munkres algorithm with potentials, O(n² m)); every row of the smaller side is
+/// assigned. Returns `(row, column)` pairs.
+pub fn assign(score: &DMatrix<f64>) -> Vec<(usize, usize)> {
+    let (r, c) = score.shape();
+    if r == 0 || c == 0 {
+        return Vec::new();
+    }
+    // The algorithm assigns every row of an n × m cost matrix with n ≤ m.
+    let transposed = r > c;
+    let (n, m) = if transposed { (c, r) } else { (r, c) };
+    let cost = |i: usize, j: usize| -> f64 {
+        let s = if transposed {
+            score[(j, i)]
+        } else {
+            score[(i, j)]
+        };
+        if s.is_finite() { -s } else { 0.0 }
+    };
+    // 1-based potentials u (rows), v (columns); p[j] the row assigned to column j (0: none).
+    let mut u = vec![0.0; n + 1];
+    let mut v = vec![0.0; m + 1];
+    let mut p = vec![0usize; m + 1];
+    let mut way = vec![0usize; m + 1];
+    for i in 1..=n {
+        p[0] = i;
+        let mut j0 = 0;
+        let mut minv = vec![f64::INFINITY; m + 1];
+        let mut used = vec![false; m + 1];
+        loop {
+            used[j0] = true;
+            let i0 = p[j0];
+            let mut delta = f64::INFINITY;
+            let mut j1 = 0;
+            for j in 1..=m {
+                if !used[j] {
+                    let cur = cost(i0 - 1, j - 1) - u[i0] - v[j];
+                    if cur < minv[j] {
+                        minv[j] = cur;
+                        way[j] = j0;
+                    }
+                    if minv[j] < delta {
+                        delta = minv[j];
+                        j1 = j;
+                    }
+                }
+            }
+            for j in 0..=m {
+                if used[j] {
+                    u[p[j]] += delta;
+                    v[j] -= delta;
+                } else {
+                    minv[j] -= delta;
+                }
+            }
+            j0 = j1;
+            if p[j0] == 0 {
+                break;
+            }
+        }
+        loop {
+            let j1 = way[j0];
+            p[j0] = p[j1];
+            j0 = j1;
+            if j0 == 0 {
+                break;
+            }
+        }
+    }
+    let mut out: Vec<(usize, usize)> = (1..=m)
+        .filter(|&j| p[j] != 0)
+        .map(|j| {
+            let (row, col) = (p[j] - 1, j - 1);
+            if transposed { (col, row) } else { (row, col) }
+        })
+        .collect();
+    out.sort_unstable();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute(score: &DMatrix<f64>) -> f64 {
+        fn go(s: &DMatrix<f64>, i: usize, used: &mut Vec<bool>) -> f64 {
+            if i == s.nrows() {
+                return 0.0;
+            }
+            let mut best = f64::NEG_INFINITY;
+            for j in 0..s.ncols() {
+                if !used[j] {
+                    used[j] = true;
+                    best = best.max(s[(i, j)] + go(s, i + 1, used));
+                    used[j] = false;
+                }
+            }
+            best
+        }
+        go(score, 0, &mut vec![false; score.ncols()])
+    }
+
+    #[test]
+    fn assignment_is_optimal_against_brute_force() {
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in 1..=5 {
+            for m in n..=6 {
+                for _ in 0..20 {
+                    let s = DMatrix::from_fn(n, m, |_, _| rnd());
+                    let a = assign(&s);
+                    assert_eq!(a.len(), n);
+                    let got: f64 = a.iter().map(|&(i, j)| s[(i, j)]).sum();
+                    assert!((got - brute(&s)).abs() < 1e-12, "{n}x{m}");
+                    let t = s.transpose();
+                    let at = assign(&t);
+                    assert_eq!(at.len(), n);
+                    let got_t: f64 = at.iter().map(|&(i, j)| t[(i, j)]).sum();
+                    assert!((got_t - got).abs() < 1e-12);
+                }
+            }
+        }
+    }
+}
