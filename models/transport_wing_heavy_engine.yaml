@@ -37,7 +37,8 @@ fuselage:
   pitch_inertia: 1.4e7     # about the root point, contains mass*e^2 = 2.15e5
   roll_inertia: 4.2e5
 point_masses:
-  - { name: engine, x: 0.34, mass: 14.0, me: 1120.0, Im: 1226400.0 }   # 12 x the transport wing's 102200
+  # Im = 12 x the transport wing's 102200: the one change
+  - { name: engine, x: 0.34, mass: 14.0, me: 1120.0, Im: 1226400.0 }
 analysis:
   case: symmetric
   coupling: coupled

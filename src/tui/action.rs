@@ -33,6 +33,8 @@ pub enum Action {
     /// Select mode n (1-based, as numbered in the Modes list).
     SelectMode(usize),
     Baseline,
+    /// Show or hide the selected mode's sensitivities in the Stations panel.
+    ToggleSensitivity,
     Undo,
     Redo,
     Save,

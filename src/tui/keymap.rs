@@ -226,8 +226,14 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[(ch('b'), Action::Baseline)]),
-        what: "set the baseline for the change column (and the flutter speed)",
+        what: "set the baseline: modes matched to it by shape (MAC) for the change column, and the flutter speed",
         hint: Some((1, "baseline")),
+    },
+    Binding {
+        modes: NORMAL,
+        keys: Keys::Each(&[(ch('S'), Action::ToggleSensitivity)]),
+        what: "sensitivities (p/f)(df/dp) of the selected mode, for the column under the cursor",
+        hint: None,
     },
     Binding {
         modes: NORMAL,

@@ -34,4 +34,5 @@ mod tui_pty;
 mod tui_recovery;
 mod tui_saving;
 mod tui_snapshots;
+mod tui_tracking;
 mod tui_update;

@@ -18,7 +18,9 @@ use crate::model::{
     ChangedOnDisk, EMBEDDED_EXAMPLE, EMBEDDED_NAME, Field, FileIdentity, Layout, LoadedModel,
     Model, OriginalText, SaveText, Saved, Station, num,
 };
+use crate::sensitivity::{self, Sensitivities};
 use crate::solver::{Analysis, DEFAULT_SWEEP_POINTS, Solution, Solver, sweep_points};
+use crate::tracking::{Baseline, Tracking};
 use crate::tui::background::{Background, Outcome, Request};
 use crate::tui::event::Waker;
 use crate::tui::keymap;
@@ -186,8 +188,14 @@ pub struct App {
     pub(super) air_row: usize,
     /// Index of the selected mode in the solution.
     pub(super) selected: usize,
-    /// Frequencies (Hz) of the baseline, by mode index.
-    pub(super) baseline: Option<Vec<f64>>,
+    /// The baseline (`b`): its modes sampled for tracking, and its frequencies.
+    pub(super) baseline: Option<Baseline>,
+    /// The current solution's modes matched to the baseline's (kept current by every solve).
+    pub(super) tracking: Option<Tracking>,
+    /// The Stations panel shows the selected mode's sensitivities (`S`).
+    pub(super) show_sensitivity: bool,
+    /// The sensitivities of the selected mode, and the (generation, mode) they belong to.
+    pub(super) sensitivities: Option<((u64, usize), Option<Sensitivities>)>,
     pub(super) history: History<Change>,
     /// The last good solution and its determinant sweep.
     pub(super) solution: Option<Solution>,
@@ -245,6 +253,9 @@ impl App {
             air_row: 0,
             selected: 0,
             baseline: None,
+            tracking: None,
+            show_sensitivity: false,
+            sensitivities: None,
             history: History::new(UNDO_DEPTH),
             solution: None,
             sweep: None,
@@ -357,7 +368,29 @@ impl App {
 
     /// Frequencies (Hz) of the baseline, by mode index.
     pub fn baseline(&self) -> Option<&[f64]> {
-        self.baseline.as_deref()
+        self.baseline.as_ref().map(|b| b.hz())
+    }
+
+    /// The current modes matched to the baseline's (`None` without a baseline): per mode its
+    /// baseline match, Δ%, MAC and swap mark ([`crate::tracking::Tracked`]), or the reason
+    /// nothing is compared (another case or coupling). Kept current by every solve.
+    pub fn tracking(&self) -> Option<&Tracking> {
+        self.tracking.as_ref()
+    }
+
+    /// Whether the Stations panel shows the sensitivity column (`S`).
+    pub fn show_sensitivity(&self) -> bool {
+        self.show_sensitivity
+    }
+
+    /// The logarithmic sensitivities `(p/f)(∂f/∂p)` of the selected mode's frequency to every
+    /// value of the model (`None` for a rigid mode, or before the first solve). Computed once
+    /// per solve and selection, while the column is shown.
+    pub fn sensitivities(&self) -> Option<&Sensitivities> {
+        match &self.sensitivities {
+            Some((key, s)) if *key == (self.generation, self.selected) => s.as_ref(),
+            _ => None,
+        }
     }
 
     /// The last good solution.
@@ -771,6 +804,35 @@ impl App {
             self.model != self.saved || self.analysis != Analysis::from_model(&self.model);
     }
 
+    /// Set the baseline to the current solution (`b`).
+    pub(super) fn set_baseline(&mut self) -> bool {
+        let Some(sol) = &self.solution else {
+            return false;
+        };
+        let b = Baseline::of(&self.model, sol);
+        self.tracking = Some(b.track(&self.model, sol));
+        self.baseline = Some(b);
+        true
+    }
+
+    /// Bring what is derived from the solution and the selection up to date: the selected
+    /// mode's sensitivities while their column is shown (O(quadrature points), once per solve
+    /// and selection).
+    pub(super) fn refresh_derived(&mut self) {
+        if !self.show_sensitivity {
+            return;
+        }
+        let key = (self.generation, self.selected);
+        if self.sensitivities.as_ref().is_some_and(|(k, _)| *k == key) {
+            return;
+        }
+        let s = self
+            .solution
+            .as_ref()
+            .and_then(|sol| sensitivity::of_mode(&self.model, sol, self.selected));
+        self.sensitivities = Some((key, s));
+    }
+
     pub(super) fn first_elastic(&self) -> usize {
         self.solution
             .as_ref()
@@ -809,8 +871,10 @@ impl App {
                 }
                 self.sweep = Some(sweep);
                 self.selected = self.selected.min(sol.modes().len().saturating_sub(1));
+                self.tracking = self.baseline.as_ref().map(|b| b.track(&self.model, &sol));
                 self.solution = Some(sol);
                 self.solve_error = None;
+                self.refresh_derived();
                 Ok(())
             }
             Err(e) => {

@@ -26,6 +26,12 @@ pub fn handle_key(app: &mut App, key: Key) -> Effect {
 
 /// Apply one action. Pure apart from the returned effect.
 pub fn update(app: &mut App, action: Action) -> Effect {
+    let effect = act(app, action);
+    app.refresh_derived();
+    effect
+}
+
+fn act(app: &mut App, action: Action) -> Effect {
     match action {
         Action::Move(d) => move_cursor(app, d),
         Action::NextPanel => app.focus = app.focus.next(),
@@ -48,11 +54,20 @@ pub fn update(app: &mut App, action: Action) -> Effect {
         Action::TorsionModes(d) => change_terms(app, d, false),
         Action::SelectMode(n) => select_mode(app, n),
         Action::Baseline => {
-            if let Some(s) = &app.solution {
-                app.baseline = Some(s.modes().iter().map(|m| m.hz()).collect());
-                app.info("baseline set: the Modes list now shows the change from it");
+            if app.set_baseline() {
+                app.info(
+                    "baseline set: each mode is matched to the baseline's by shape (MAC) for the change column",
+                );
             }
             app.set_flutter_baseline();
+        }
+        Action::ToggleSensitivity => {
+            app.show_sensitivity = !app.show_sensitivity;
+            app.info(if app.show_sensitivity {
+                "sensitivities: (p/f)(df/dp) of the selected mode, for the column under the cursor"
+            } else {
+                "sensitivities hidden"
+            });
         }
         Action::Undo => travel(app, true),
         Action::Redo => travel(app, false),

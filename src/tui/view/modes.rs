@@ -1,5 +1,7 @@
 //! The Modes list: n, Hz, rad/s, bending/torsion content, the estimated error against the
-//! finite-element reference and the change from the baseline. Columns drop out, least
+//! finite-element reference and, against a baseline, the baseline mode each mode matches by
+//! shape (`*` where the order changed), the change of its frequency and the MAC when below 0.9
+//! (`app.tracking()`, `crate::tracking`). Columns drop out, least
 //! important first (rad/s, then content, then the estimate), when the panel is narrow. The estimates arrive from
 //! the background worker: until the current ones do, the previous ones are shown marked `~`.
 
@@ -10,6 +12,7 @@ use ratatui::widgets::{Cell, Row, Table, TableState};
 
 use super::Theme;
 use crate::estimate::Pairing;
+use crate::tracking::NotCompared;
 use crate::tui::app::{App, Panel};
 use crate::tui::format::freq;
 
@@ -39,11 +42,20 @@ fn err_cell(app: &App, i: usize) -> String {
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let focused = app.focus() == Panel::Modes;
-    let title = if app.baseline().is_some() {
-        "Modes (vs baseline)"
-    } else {
-        "Modes"
+    let title = match app.tracking() {
+        Some(t) => match t.not_compared {
+            // Short enough for the narrowest panel; the status bar says more.
+            Some(NotCompared::Case { baseline, .. }) => {
+                format!("Modes (no Δ: baseline {baseline})")
+            }
+            Some(NotCompared::Coupling { baseline, .. }) => {
+                format!("Modes (no Δ: baseline {baseline})")
+            }
+            None => "Modes (vs baseline)".to_string(),
+        },
+        None => "Modes".to_string(),
     };
+    let compared = app.tracking().filter(|t| t.not_compared.is_none());
     let block = theme.block(title, focused);
     let Some(sol) = app.solution() else {
         f.render_widget(block, area);
@@ -51,9 +63,13 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     };
     let inner = area.width.saturating_sub(2);
     // n, Hz and Δ% always; the estimate from 27 columns, content from 34, rad/s from 43.
-    let with_err = inner >= 27;
-    let with_content = inner >= 34;
-    let with_rad = inner >= 43;
+    // Against a baseline the matched mode and the MAC come first: content from 25, the match
+    // from 34, the estimate from 43, rad/s from 52.
+    let (with_err, with_content, with_match, with_rad) = if compared.is_some() {
+        (inner >= 43, inner >= 25, inner >= 34, inner >= 52)
+    } else {
+        (inner >= 27, inner >= 34, false, inner >= 43)
+    };
     let mut widths = vec![Constraint::Length(3), Constraint::Length(7)];
     let mut head = vec![" n".to_string(), "     Hz".to_string()];
     if with_rad {
@@ -68,8 +84,17 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         widths.push(Constraint::Length(ERR_WIDTH));
         head.push(format!("{:>8}", "err"));
     }
+    if with_match {
+        widths.push(Constraint::Length(3));
+        head.push("was".into());
+    }
     widths.push(Constraint::Length(7));
     head.push(format!("{:>7}", theme.delta()));
+    if with_match {
+        widths.push(Constraint::Length(4));
+        head.push(" MAC".into());
+    }
+    let dash = if app.ascii() { "-" } else { "—" };
     let rows = sol.modes().iter().enumerate().map(|(i, m)| {
         let sel = i == app.selected();
         let mut cells = vec![
@@ -100,12 +125,37 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             };
             cells.push(Cell::from(format!("{err:>8}")));
         }
-        let delta = match app.baseline().and_then(|b| b.get(i)) {
-            Some(&b0) if b0 > 0.0 && !m.rigid => format!("{:>+6.2}%", 100.0 * (m.hz() - b0) / b0),
-            Some(_) if m.rigid => "      -".into(),
-            _ => String::new(),
+        let tracked = compared.and_then(|t| t.get(i));
+        if with_match {
+            let was = match tracked.and_then(|t| t.baseline_n) {
+                Some(b) => format!(
+                    "{b}{}",
+                    if tracked.is_some_and(|t| t.swapped) {
+                        "*"
+                    } else {
+                        ""
+                    }
+                ),
+                None if tracked.is_some() => dash.to_string(),
+                None => String::new(),
+            };
+            cells.push(Cell::from(format!("{was:>3}")));
+        }
+        let delta = match tracked {
+            Some(t) if t.rigid && t.baseline_n.is_some() => "-".to_string(),
+            Some(t) => t.delta_pct.map_or(dash.to_string(), percent),
+            None => String::new(),
         };
         cells.push(Cell::from(format!("{delta:>7}")));
+        if with_match {
+            let mac = match tracked.and_then(|t| t.mac) {
+                Some(v) if v < crate::tracking::SHOW_MAC_BELOW => {
+                    format!("{v:.2}").trim_start_matches('0').to_string()
+                }
+                _ => String::new(),
+            };
+            cells.push(Cell::from(format!("{mac:>4}")));
+        }
         let row = Row::new(cells);
         if sel && focused {
             row.style(theme.cursor())
@@ -121,4 +171,20 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         .column_spacing(1);
     let mut state = TableState::default().with_selected(Some(app.selected()));
     f.render_stateful_widget(table, area, &mut state);
+}
+
+/// A change in percent within 7 characters, its `%` kept: two decimals below 100 %, one below
+/// 1000 %, none below 100 000 %, then powers of ten (`+0.16%`, `-63.42%`, `+224.9%`,
+/// `+15056%`, `+2e5%`).
+pub fn percent(d: f64) -> String {
+    let a = d.abs();
+    if a < 99.995 {
+        format!("{d:+.2}%")
+    } else if a < 999.95 {
+        format!("{d:+.1}%")
+    } else if a < 99_999.5 {
+        format!("{d:+.0}%")
+    } else {
+        format!("{d:+.0e}%")
+    }
 }

@@ -1,4 +1,8 @@
-//! The Stations table: one column per station quantity of the schema, with a cell cursor.
+//! The Stations table: one column per station quantity of the schema, with a cell cursor. With
+//! `S` it shows instead, for the column under the cursor, each station's value and the
+//! logarithmic sensitivity `(p/f)(∂f/∂p)` of the selected mode's frequency to it, as a number and
+//! a signed bar (left of the axis: more of it lowers the frequency; right: raises it), drawn
+//! with glyphs so that it reads without colour and in ASCII.
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Rect};
@@ -6,6 +10,7 @@ use ratatui::widgets::{Cell, Row, Table, TableState};
 
 use super::Theme;
 use crate::model::StationField;
+use crate::sensitivity::Sensitivities;
 use crate::tui::app::fields::STATION_COLUMNS;
 use crate::tui::app::{App, Panel};
 use crate::tui::format::eng_fit;
@@ -17,6 +22,9 @@ const VALUE_WIDTH: u16 = 9;
 pub const WIDTH: u16 = X_WIDTH + (STATION_COLUMNS.len() as u16 - 1) * (1 + VALUE_WIDTH) + 2;
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    if app.show_sensitivity() {
+        return draw_sensitivity(f, area, app, theme);
+    }
     let focused = app.focus() == Panel::Stations;
     let stations = &app.model().stations;
     let block = theme.block(format!("Stations ({})", stations.len()), focused);
@@ -59,6 +67,120 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             VALUE_WIDTH
         })
     });
+    let table = Table::new(rows, widths)
+        .header(header)
+        .block(block)
+        .column_spacing(1);
+    let mut state = TableState::default().with_selected(Some(app.row() - first));
+    f.render_stateful_widget(table, area, &mut state);
+}
+
+/// The sensitivity of station `i` to the quantity `q` (None for x, which is not a mass or a
+/// stiffness).
+fn station_sensitivity(s: &Sensitivities, i: usize, q: StationField) -> Option<f64> {
+    let x = s.stations.get(i)?;
+    match q {
+        StationField::M => Some(x.m),
+        StationField::Me => Some(x.me),
+        StationField::Im => Some(x.im),
+        StationField::Ei => Some(x.ei),
+        StationField::Gj => Some(x.gj),
+        _ => None,
+    }
+}
+
+/// A signed bar of `width` cells (odd: an axis in the middle) for `v` on the scale `max`:
+/// filled to the left of the axis for a negative value, to the right for a positive one.
+pub fn signed_bar(v: f64, max: f64, width: usize, ascii: bool) -> String {
+    let half = width.saturating_sub(1) / 2;
+    let (fill, axis) = if ascii { ('#', '|') } else { ('█', '│') };
+    let n = if max > 0.0 && v.is_finite() {
+        ((v.abs() / max) * half as f64).round().min(half as f64) as usize
+    } else {
+        0
+    };
+    let n = if n == 0 && v != 0.0 && max > 0.0 {
+        usize::from(v.abs() > 1e-3 * max)
+    } else {
+        n
+    };
+    let mut out = String::with_capacity(width * 3);
+    for k in 0..half {
+        out.push(if v < 0.0 && k >= half - n { fill } else { ' ' });
+    }
+    out.push(axis);
+    for k in 0..half {
+        out.push(if v > 0.0 && k < n { fill } else { ' ' });
+    }
+    out
+}
+
+/// The sensitivity view of the Stations panel (`S`).
+fn draw_sensitivity(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    let focused = app.focus() == Panel::Stations;
+    let stations = &app.model().stations;
+    let q = STATION_COLUMNS[app.col().min(STATION_COLUMNS.len() - 1)];
+    let mode = app.solution().and_then(|s| s.modes().get(app.selected()));
+    let sens = app.sensitivities();
+    let title = match (mode, sens) {
+        (Some(m), Some(_)) => format!("Stations: (p/f)(df/dp) of mode {}, {}", m.n, q.name()),
+        (Some(m), None) => format!("Stations: mode {} is rigid, no sensitivity", m.n),
+        _ => "Stations: no solution".to_string(),
+    };
+    let block = theme.block(title, focused);
+    let inner = area.width.saturating_sub(2) as usize;
+    let bar_w = inner.saturating_sub(X_WIDTH as usize + 2 * (VALUE_WIDTH as usize + 1) + 1) | 1;
+    let header = Row::new(vec![
+        Cell::from("   x/L"),
+        Cell::from(format!("{:>9}", q.name())),
+        Cell::from(format!("{:>9}", "p/f df/dp")),
+        Cell::from(if q == StationField::X {
+            "x: a position, not a mass or a stiffness (h/l: another column)".to_string()
+        } else {
+            let half = bar_w / 2;
+            let axis = if app.ascii() { '|' } else { '│' };
+            format!("{:>half$}{axis}{:<half$}", "lowers f ", " raises f")
+        }),
+    ])
+    .style(theme.header());
+    let max = sens.map_or(0.0, |s| {
+        (0..stations.len())
+            .filter_map(|i| station_sensitivity(s, i, q))
+            .fold(0.0f64, |m, v| m.max(v.abs()))
+    });
+    let visible = (area.height.saturating_sub(3) as usize).max(1);
+    let first = (app.row() + 1).saturating_sub(visible);
+    let rows = stations
+        .iter()
+        .enumerate()
+        .skip(first)
+        .take(visible)
+        .map(|(r, st)| {
+            let v = sens.and_then(|s| station_sensitivity(s, r, q));
+            let value = match st.get(q) {
+                Some(v) if q == StationField::X => format!("{v:>6.4}"),
+                Some(v) => format!("{:>9}", eng_fit(v, 9)),
+                None => format!("{:>9}", ""),
+            };
+            let cell = Cell::from(value);
+            let cell = if focused && r == app.row() {
+                cell.style(theme.cursor())
+            } else {
+                cell
+            };
+            Row::new(vec![
+                Cell::from(format!("{:>6.4}", st.x)),
+                cell,
+                Cell::from(v.map_or(String::new(), |v| format!("{:>9}", eng_fit(v, 9)))),
+                Cell::from(v.map_or(String::new(), |v| signed_bar(v, max, bar_w, app.ascii()))),
+            ])
+        });
+    let widths = [
+        Constraint::Length(X_WIDTH),
+        Constraint::Length(VALUE_WIDTH),
+        Constraint::Length(VALUE_WIDTH),
+        Constraint::Min(0),
+    ];
     let table = Table::new(rows, widths)
         .header(header)
         .block(block)
