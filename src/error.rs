@@ -59,6 +59,8 @@ pub enum Rule {
     TipAtOne,
     /// Not below the previous row's value.
     NotDecreasing { previous: f64 },
+    /// Not above the next row's value (an edit of one row's x, named as that row).
+    NotAboveNext { next: f64 },
     /// At most two rows (a step) at one x.
     AtMostTwoAtOneX,
     /// me and Im of a station without mass.
@@ -133,6 +135,13 @@ impl fmt::Display for Reason<'_> {
             Rule::TipAtOne => write!(f, "the last station must be at x = 1 (got {got})"),
             Rule::NotDecreasing { previous } => {
                 write!(f, "x must not decrease (got {got} after {})", num(previous))
+            }
+            Rule::NotAboveNext { next } => {
+                write!(
+                    f,
+                    "x must not pass the next station (got {got} before {})",
+                    num(next)
+                )
             }
             Rule::AtMostTwoAtOneX => write!(
                 f,

@@ -82,6 +82,7 @@ pub use schema::{
     DEFAULT_SPEED_POINTS, Fuselage, Model, PointMass, Station, Suspension,
 };
 pub use validate::{
-    FLUTTER_MODES, MAX_MODES, SPEED_POINTS, SWEEP_POINTS, check_mode_count, check_sweep_points,
+    FLUTTER_MODES, MAX_MODES, SPEED_POINTS, SWEEP_POINTS, check_mode_count, check_station_x,
+    check_sweep_points,
 };
 pub use yaml::num;

@@ -178,6 +178,37 @@ fn check_station_ends(st: &[Station]) -> Result<(), FieldError> {
     Ok(())
 }
 
+/// The order of the stations around row `i` after an edit of its x, blaming row `i` itself:
+/// not below the previous row, not above the next, and not a third row at one x. The whole
+/// table's check ([`Model::validate`]) would name the neighbour that is now out of order.
+pub fn check_station_x(st: &[Station], i: usize) -> Result<(), FieldError> {
+    let Some(s) = st.get(i) else {
+        return Ok(());
+    };
+    let field = Field::Station(i, StationField::X);
+    if i > 0 && s.x < st[i - 1].x {
+        return fail(
+            field,
+            Rule::NotDecreasing {
+                previous: st[i - 1].x,
+            },
+            s.x,
+        );
+    }
+    if let Some(next) = st.get(i + 1)
+        && s.x > next.x
+    {
+        return fail(field, Rule::NotAboveNext { next: next.x }, s.x);
+    }
+    let same = st[i.saturating_sub(2)..(i + 3).min(st.len())]
+        .windows(3)
+        .any(|w| w[0].x == w[1].x && w[1].x == w[2].x);
+    if same {
+        return fail(field, Rule::AtMostTwoAtOneX, s.x);
+    }
+    Ok(())
+}
+
 /// x never decreases, and at most two rows (a step) share one x.
 fn check_station_order(st: &[Station]) -> Result<(), FieldError> {
     for i in 1..st.len() {

@@ -577,4 +577,28 @@ fn the_aero_block_is_edited_in_the_airplane_panel() {
     let (r, current) = a.flutter().unwrap();
     assert!(current);
     assert_eq!(r.as_ref().unwrap().branches.len(), before as usize - 1);
+
+#[test]
+fn an_x_edit_out_of_order_is_refused_as_the_edited_row() {
+    // On main, moving stations[1] past stations[2] blamed stations[2].
+    let mut a = App::new(
+        Model::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/models/transport_wing.yaml"
+        )))
+        .unwrap(),
+        None,
+        "t.yaml".into(),
+    );
+    press(&mut a, "jh<Enter><C-u>0.5<Enter>");
+    let m = a.message().unwrap();
+    assert!(m.error);
+    assert!(m.text.contains("stations[1].x"), "{}", m.text);
+    assert!(!m.text.contains("stations[2]"), "{}", m.text);
+    assert_eq!(a.model().stations[1].x, 0.1, "kept");
+    press(&mut a, "j<Enter><C-u>0.05<Enter>");
+    assert!(a.message().unwrap().text.contains("stations[2].x"));
+    // A step (two rows at one x) is still accepted.
+    press(&mut a, "<Enter><C-u>0.1<Enter>");
+    assert_eq!(a.model().stations[2].x, 0.1);
 }

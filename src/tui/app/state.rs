@@ -930,7 +930,18 @@ impl App {
             return false;
         }
         self.apply(&change, true);
-        if let Err(e) = self.model.validate() {
+        if let Err(mut e) = self.model.validate() {
+            // An x edit that puts the row out of order is refused as that row's, not as the
+            // neighbour's the table check stops at.
+            if let Change::Value {
+                field: field @ Field::Station(i, crate::model::StationField::X),
+                ..
+            } = change
+                && e.path != field
+                && let Err(local) = crate::model::check_station_x(&self.model.stations, i)
+            {
+                e = local;
+            }
             self.apply(&change, false);
             self.error(format!("refused: {e}"));
             return false;
