@@ -4,7 +4,11 @@
 //! model with the enriched one, editing EI, which reshapes every static response and so
 //! re-samples the basis).
 //! The error estimates run on the background worker and are not part of the key path.
-//! Target: ≤ 2 ms median.
+//! Target: ≤ 2 ms median, also with the sensitivity column on (`S`) and a baseline set (`b`).
+//!
+//! The station-count benches edit EI of the middle station of a tapered wing of 41 and of
+//! 2,001 stations at N = M = 16 and N = M = 40 (cantilever basis): the cost of a key should
+//! not grow with the station count (`docs/method.md` §"Incremental assembly").
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -146,6 +150,23 @@ fn key_to_frame(c: &mut Criterion) {
     edit_to_current_flutter(c, id, goland(), 4);
     let id = "edit_to_current_flutter_transport_120x40";
     edit_to_current_flutter(c, id, transport_with_aero(), 3);
+    let s = [Action::ToggleSensitivity, Action::Baseline];
+    bench_setup(c, "paper_sens_baseline", Model::embedded_example(), 0, &s);
+    bench_setup(
+        c,
+        "transport_sens_baseline",
+        shipped("transport_wing.yaml"),
+        3,
+        &s,
+    );
+    bench_setup(c, "stick_sens_baseline", shipped("stick_model.yaml"), 3, &s);
+    bench_setup(
+        c,
+        "goland_sens_baseline",
+        shipped("goland_wing.yaml"),
+        3,
+        &s,
+    );
     let app = App::new(Model::embedded_example(), None, "paper".into());
     let mut terminal = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
     c.bench_function("redraw_only_paper_120x40", |b| {
@@ -157,12 +178,83 @@ fn key_to_frame(c: &mut Criterion) {
     });
 }
 
+/// Key to frame after the actions `setup` (the cursor moves `right` come after them).
+fn bench_setup(c: &mut Criterion, name: &str, model: Model, right: usize, setup: &[Action]) {
+    let mut app = App::new(model, None, name.into());
+    for a in setup {
+        update(&mut app, *a);
+    }
+    for _ in 0..right {
+        update(&mut app, Action::Move(Dir::Right));
+    }
+    let mut terminal = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
+    let mut up = true;
+    c.bench_function(&format!("key_to_frame_{name}_120x40"), |b| {
+        b.iter(|| {
+            let f = if up { 1.05 } else { 1.0 / 1.05 };
+            up = !up;
+            update(&mut app, Action::Scale(f));
+            terminal
+                .draw(|fr| view::draw(fr, black_box(&app)))
+                .expect("draw");
+        })
+    });
+}
+
+/// A tapered wing (the transport wing's laws without its engine) with `n` stations, solved
+/// with the cantilever basis at N = M = `terms`.
+fn tapered(n: usize, terms: usize) -> Model {
+    let mut rows = String::new();
+    for i in 0..n {
+        let x = i as f64 / (n - 1) as f64;
+        let c = 1.0 - 0.72 * x;
+        let m = 0.06 * c.powf(1.3);
+        let e = -(8.0 + 10.0 * c);
+        let k = 20.0 + 40.0 * c;
+        let (ei, gj) = (6.0e10 * c.powf(3.6), 4.0e10 * c.powf(3.4));
+        rows.push_str(&format!(
+            "  - {{ x: {x}, m: {m}, me: {}, Im: {}, EI: {ei}, GJ: {gj} }}\n",
+            m * e,
+            m * (k * k + e * e)
+        ));
+    }
+    let yaml = format!(
+        "name: tapered\nsemispan: 600.0\nsweep_deg: 25.0\nstations:\n{rows}fuselage: {{ mass: 86.0, e: -50.0, pitch_inertia: 1.4e7, roll_inertia: 4.2e5 }}\nanalysis: {{ case: symmetric, coupling: coupled, bending_modes: {terms}, torsion_modes: {terms}, basis: cantilever }}\n"
+    );
+    Model::from_yaml_str(&yaml, "tapered").expect("tapered wing")
+}
+
+/// Key to frame at 41 and 2,001 stations: the cursor on EI of the middle station.
+fn station_count(c: &mut Criterion) {
+    for (n, terms) in [(41, 16), (2001, 16), (41, 40), (2001, 40)] {
+        let mut app = App::new(tapered(n, terms), None, "tapered".into());
+        for _ in 0..n / 2 {
+            update(&mut app, Action::Move(Dir::Down));
+        }
+        for _ in 0..3 {
+            update(&mut app, Action::Move(Dir::Right));
+        }
+        let mut terminal = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
+        let mut up = true;
+        c.bench_function(&format!("key_to_frame_{n}_stations_n{terms}_120x40"), |b| {
+            b.iter(|| {
+                let f = if up { 1.05 } else { 1.0 / 1.05 };
+                up = !up;
+                update(&mut app, Action::Scale(f));
+                terminal
+                    .draw(|fr| view::draw(fr, black_box(&app)))
+                    .expect("draw");
+            })
+        });
+    }
+}
+
 criterion_group! {
     name = workbench;
     config = Criterion::default()
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2))
         .sample_size(30);
-    targets = key_to_frame
+    targets = key_to_frame, station_count
 }
 criterion_main!(workbench);

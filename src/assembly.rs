@@ -294,6 +294,12 @@ fn add_gram(
 /// `K_φφ = ∫GJ Ψ' Ψ'ᵀ dx` (with `d/dx = (1/L) d/dξ`), then the fuselage, point masses and — in
 /// the symmetric case only — the suspension spring.
 pub fn assemble(model: &Model, basis: &Basis, sampled: &Sampled, case: Case) -> System {
+    let (m, k) = assemble_wing(model, sampled);
+    complete(model, basis, sampled.layout, m, k, case)
+}
+
+/// The wing's integrals alone (the distributed mass and stiffness), as [`assemble`] sums them.
+pub fn assemble_wing(model: &Model, sampled: &Sampled) -> (DMatrix<f64>, DMatrix<f64>) {
     let layout = sampled.layout;
     let l = model.semispan;
     let props = properties_at(&model.stations, &sampled.rule);
@@ -318,13 +324,221 @@ pub fn assemble(model: &Model, basis: &Basis, sampled: &Sampled, case: Case) -> 
         true,
     );
     add_gram(&mut k, (nd, nd), p1, &weights(&|s| s.gj, 1.0 / l), p1, true);
+    (m, k)
+}
 
+/// The whole system from the wing's integrals: the fuselage, the point masses and, in the
+/// symmetric case, the suspension spring added.
+pub fn complete(
+    model: &Model,
+    basis: &Basis,
+    layout: Layout,
+    mut m: DMatrix<f64>,
+    mut k: DMatrix<f64>,
+    case: Case,
+) -> System {
     add_fuselage(model, layout, &mut m);
     add_point_masses(model, basis, layout, &mut m);
     if case == Case::Symmetric {
         add_suspension(model, layout, &mut k);
     }
     System { layout, m, k }
+}
+
+/// `out += Aᵀ diag(w) B` over the rows `rows` of the samples (at `(row, col)`, and its transpose
+/// at `(col, row)`; a diagonal block with `symmetric` gets each entry once).
+fn add_gram_rows(
+    out: &mut DMatrix<f64>,
+    (row, col): (usize, usize),
+    a: &DMatrix<f64>,
+    rows: std::ops::Range<usize>,
+    w: &[f64],
+    b: &DMatrix<f64>,
+    symmetric: bool,
+) {
+    let np = a.nrows();
+    let mut scaled = vec![0.0; rows.len()];
+    for i in 0..a.ncols() {
+        let ai = &a.as_slice()[i * np + rows.start..i * np + rows.end];
+        for ((s, x), wi) in scaled.iter_mut().zip(ai).zip(w) {
+            *s = x * wi;
+        }
+        let start = if symmetric { i } else { 0 };
+        for j in start..b.ncols() {
+            let bj = &b.as_slice()[j * np + rows.start..j * np + rows.end];
+            let v: f64 = scaled.iter().zip(bj).map(|(x, y)| x * y).sum();
+            out[(row + i, col + j)] += v;
+            if (row + i, col + j) != (col + j, row + i) {
+                out[(col + j, row + i)] += v;
+            }
+        }
+    }
+}
+
+/// The wing's integrals kept between solves, updated in place when station values change
+/// (`docs/method.md` §"Incremental assembly"): a value of station `k` enters only through its
+/// hat function over the intervals `k − 1` and `k`, so a change `Δ` adds `Δ` times the
+/// hat-weighted Gram over those intervals' quadrature points, O(points of two intervals) instead
+/// of O(all points).
+#[derive(Debug, Clone)]
+pub struct WingMatrices {
+    sampled: std::sync::Arc<Sampled>,
+    /// The station table (and semispan) the matrices hold.
+    stations: Vec<Station>,
+    semispan: f64,
+    /// The quadrature points of each station interval (a contiguous range of the rule).
+    ranges: Vec<std::ops::Range<usize>>,
+    m: DMatrix<f64>,
+    k: DMatrix<f64>,
+    /// Incremental updates since the last full assembly.
+    updates: usize,
+}
+
+/// After this many incremental updates the wing is assembled afresh, so that rounding cannot
+/// accumulate (a test holds the two to rounding over a long random edit sequence).
+pub const FULL_ASSEMBLY_EVERY: usize = 256;
+/// More changed stations than this in one solve: assemble afresh (cheaper than the updates).
+const MAX_INCREMENTAL_STATIONS: usize = 8;
+
+impl WingMatrices {
+    /// The wing's integrals of `model` on `sampled`, assembled in full.
+    pub fn new(model: &Model, sampled: &std::sync::Arc<Sampled>) -> WingMatrices {
+        let (m, k) = assemble_wing(model, sampled);
+        let n_int = model.stations.len().saturating_sub(1);
+        let mut ranges = vec![0..0; n_int];
+        let at = sampled.rule.intervals();
+        let mut p = 0;
+        while p < at.len() {
+            let k = at[p].0;
+            let start = p;
+            while p < at.len() && at[p].0 == k {
+                p += 1;
+            }
+            if k < n_int && ranges[k].is_empty() {
+                ranges[k] = start..p;
+            } else if k < n_int {
+                // Not contiguous: leave no range, so that every change assembles in full.
+                ranges.clear();
+                break;
+            }
+        }
+        WingMatrices {
+            sampled: sampled.clone(),
+            stations: model.stations.clone(),
+            semispan: model.semispan,
+            ranges,
+            m,
+            k,
+            updates: 0,
+        }
+    }
+
+    /// The mass and stiffness integrals of the wing.
+    pub fn matrices(&self) -> (&DMatrix<f64>, &DMatrix<f64>) {
+        (&self.m, &self.k)
+    }
+
+    /// Bring the matrices to `model` on `sampled`: in place when only station values changed
+    /// (few of them), else assembled afresh. Returns whether the update was incremental.
+    pub fn update(&mut self, model: &Model, sampled: &std::sync::Arc<Sampled>) -> bool {
+        let same_layout = std::sync::Arc::ptr_eq(&self.sampled, sampled)
+            && self.semispan == model.semispan
+            && self.stations.len() == model.stations.len()
+            && !self.ranges.is_empty()
+            && self.updates < FULL_ASSEMBLY_EVERY;
+        let changed: Option<Vec<usize>> = same_layout
+            .then(|| {
+                let mut c = Vec::new();
+                for (i, (a, b)) in self.stations.iter().zip(&model.stations).enumerate() {
+                    if a.x != b.x {
+                        return None;
+                    }
+                    if (a.m, a.me, a.im, a.ei, a.gj) != (b.m, b.me, b.im, b.ei, b.gj) {
+                        c.push(i);
+                        if c.len() > MAX_INCREMENTAL_STATIONS {
+                            return None;
+                        }
+                    }
+                }
+                Some(c)
+            })
+            .flatten();
+        let Some(changed) = changed else {
+            *self = WingMatrices::new(model, sampled);
+            return false;
+        };
+        for &i in &changed {
+            let (old, new) = (self.stations[i], model.stations[i]);
+            self.add_station(i, &old, &new);
+            self.stations[i] = new;
+        }
+        if !changed.is_empty() {
+            self.updates += 1;
+        }
+        true
+    }
+
+    /// Add the change of station `i`'s values from `old` to `new` to the matrices.
+    fn add_station(&mut self, i: usize, old: &Station, new: &Station) {
+        let l = self.semispan;
+        let d = [
+            (new.m - old.m) * l,
+            (new.me - old.me) * l,
+            (new.im - old.im) * l,
+            (new.ei - old.ei) / (l * l * l),
+            (new.gj - old.gj) / l,
+        ];
+        let s = self.sampled.clone();
+        let nd = s.layout.n_deflection();
+        let st = &self.stations;
+        let w = s.rule.weights();
+        let at = s.rule.intervals();
+        // The interval on the left of the station (hat rising) and on its right (falling).
+        let sides = [
+            (i.checked_sub(1), true),
+            ((i + 1 < st.len()).then_some(i), false),
+        ];
+        for (interval, rising) in sides {
+            let Some(k) = interval else { continue };
+            let (a, b) = (st[k].x, st[k + 1].x);
+            let range = self.ranges[k].clone();
+            if range.is_empty() || b <= a {
+                continue;
+            }
+            let hat: Vec<f64> = range
+                .clone()
+                .map(|p| {
+                    let t = (at[p].1 - a) / (b - a);
+                    w[p] * if rising { t } else { 1.0 - t }
+                })
+                .collect();
+            let wd = |f: f64| -> Vec<f64> { hat.iter().map(|h| h * f).collect() };
+            let (y, y2, p, p1) = (&s.y, &s.y_d2, &s.phi, &s.phi_d1);
+            if d[0] != 0.0 {
+                add_gram_rows(&mut self.m, (0, 0), y, range.clone(), &wd(d[0]), y, true);
+            }
+            if d[1] != 0.0 {
+                add_gram_rows(&mut self.m, (0, nd), y, range.clone(), &wd(d[1]), p, false);
+            }
+            if d[2] != 0.0 {
+                add_gram_rows(&mut self.m, (nd, nd), p, range.clone(), &wd(d[2]), p, true);
+            }
+            if d[3] != 0.0 {
+                add_gram_rows(&mut self.k, (0, 0), y2, range.clone(), &wd(d[3]), y2, true);
+            }
+            if d[4] != 0.0 {
+                add_gram_rows(
+                    &mut self.k,
+                    (nd, nd),
+                    p1,
+                    range.clone(),
+                    &wd(d[4]),
+                    p1,
+                    true,
+                );
+            }
+        }
+    }
 }
 
 /// A linear functional over `q` with few non-zero entries.

@@ -8,7 +8,9 @@ use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::assembly::{Layout, Sampled, System, assemble, carriers, has_stated_zeros};
+use crate::assembly::{
+    Layout, Sampled, System, WingMatrices, carriers, complete, has_stated_zeros,
+};
 use crate::basis::{Basis, Enrichment};
 use crate::boundary::{Reduction, reduction};
 use crate::determinant::{self, Method, Sweep};
@@ -152,6 +154,11 @@ impl Solution {
         &self.basis
     }
 
+    /// The functions of the expansion, shared (a cache keyed on the basis compares these).
+    pub fn basis_arc(&self) -> &Arc<Basis> {
+        &self.basis
+    }
+
     /// The basis sampled at the quadrature points the matrices were assembled on.
     pub fn sampled(&self) -> &Sampled {
         &self.sampled
@@ -260,6 +267,10 @@ pub struct Solver {
     basis: Option<Arc<Basis>>,
     sampled: Option<(Arc<Basis>, Arc<Sampled>)>,
     frozen: bool,
+    /// The wing's integrals of the last solve, updated in place by the next.
+    wing: Option<WingMatrices>,
+    /// Whether the last solve updated the wing's integrals in place.
+    incremental: bool,
 }
 
 impl Solver {
@@ -326,12 +337,41 @@ impl Solver {
         s
     }
 
+    /// `M` and `K`, the wing's integrals updated in place where only station values changed
+    /// since the last solve (`docs/method.md` §"Incremental assembly").
+    fn assemble(
+        &mut self,
+        model: &Model,
+        basis: &Basis,
+        sampled: &Arc<Sampled>,
+        case: Case,
+    ) -> System {
+        let wing = match &mut self.wing {
+            Some(w) => {
+                self.incremental = w.update(model, sampled);
+                w
+            }
+            None => {
+                self.incremental = false;
+                self.wing.insert(WingMatrices::new(model, sampled))
+            }
+        };
+        let (m, k) = wing.matrices();
+        complete(model, basis, sampled.layout(), m.clone(), k.clone(), case)
+    }
+
+    /// Whether the last solve updated the wing's integrals in place (an edit of station values
+    /// on unchanged samples) rather than assembling them afresh.
+    pub fn last_incremental(&self) -> bool {
+        self.incremental
+    }
+
     /// Solve a (validated) model.
     pub fn solve(&mut self, model: &Model, analysis: &Analysis) -> Result<Solution, SolveError> {
         analysis.check().map_err(SolveError::Settings)?;
         let basis = self.basis(model, analysis);
         let sampled = self.sampled(&basis, model);
-        let system = assemble(model, &basis, &sampled, analysis.case);
+        let system = self.assemble(model, &basis, &sampled, analysis.case);
         let red = reduction(
             system.layout(),
             analysis.case,

@@ -11,15 +11,17 @@
 //! of MACs (Kuhn–Munkres), rigid modes among rigid modes only; a pair below [`MIN_MAC`] is no
 //! match.
 
+use std::sync::{Arc, Mutex};
+
 use nalgebra::DMatrix;
 
 use crate::assembly::root_functionals;
-use crate::basis::Jet;
+use crate::basis::{Basis, Jet};
 use crate::model::{Case, Coupling, Model};
 use crate::solver::Solution;
 
 /// Equally spaced points of the comparison grid, root and tip included.
-pub const GRID_POINTS: usize = 201;
+pub const GRID_POINTS: usize = 101;
 
 /// A pair whose MAC is not above this is no match. The baseline's modes are orthogonal in its
 /// mass, so by Bessel's inequality the MACs of one mode with all of them sum to at most 1
@@ -36,10 +38,9 @@ pub const SHOW_MAC_BELOW: f64 = 0.9;
 pub struct Grid {
     /// ξ of the samples.
     x: Vec<f64>,
-    /// Per grid point: `(m, me, Im)` × trapezoidal weight × L.
-    wing: Vec<[f64; 3]>,
-    /// Per point mass: its grid index and `(mass, me, Im)`.
-    points: Vec<(usize, [f64; 3])>,
+    /// Per grid point: the weights of `y²`, `2yφ`, `φ²`: the wing's `(m, me, Im)` × the
+    /// trapezoidal weight × L, plus the point masses at their points.
+    w: [Vec<f64>; 3],
     /// The fuselage: `(mass, mass·e, pitch inertia, roll inertia)`, acting on `(h, θ, Φ)`.
     fuselage: [f64; 4],
 }
@@ -70,27 +71,26 @@ impl Grid {
             [s.m, s.me, s.im]
         };
         let n = x.len();
-        let wing = (0..n)
-            .map(|i| {
-                let left = if i > 0 { x[i] - x[i - 1] } else { 0.0 };
-                let right = if i + 1 < n { x[i + 1] - x[i] } else { 0.0 };
-                let w = 0.5 * (left + right) * model.semispan;
-                props(x[i]).map(|v| v * w)
-            })
-            .collect();
-        let points = model
-            .point_masses
-            .iter()
-            .filter_map(|p| {
-                let i = x.iter().position(|&v| v == p.x)?;
-                Some((i, [p.mass, p.me, p.im]))
-            })
-            .collect();
+        let mut w = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        for i in 0..n {
+            let left = if i > 0 { x[i] - x[i - 1] } else { 0.0 };
+            let right = if i + 1 < n { x[i + 1] - x[i] } else { 0.0 };
+            let h = 0.5 * (left + right) * model.semispan;
+            for (k, v) in props(x[i]).into_iter().enumerate() {
+                w[k][i] = v * h;
+            }
+        }
+        for p in &model.point_masses {
+            if let Some(i) = x.iter().position(|&v| v == p.x) {
+                w[0][i] += p.mass;
+                w[1][i] += p.me;
+                w[2][i] += p.im;
+            }
+        }
         let f = &model.fuselage;
         Grid {
             x,
-            wing,
-            points,
+            w,
             fuselage: [f.mass, f.mass * f.e, f.pitch_inertia, f.roll_inertia],
         }
     }
@@ -100,81 +100,110 @@ impl Grid {
         &self.x
     }
 
-    /// The kinetic-energy inner product of two sampled modes.
-    fn dot(&self, a: &Sample, b: &Sample) -> f64 {
-        let form = |w: &[f64; 3], i: usize| {
-            w[0] * a.y[i] * b.y[i]
-                + w[1] * (a.y[i] * b.phi[i] + a.phi[i] * b.y[i])
-                + w[2] * a.phi[i] * b.phi[i]
-        };
-        let wing: f64 = self.wing.iter().enumerate().map(|(i, w)| form(w, i)).sum();
-        let points: f64 = self.points.iter().map(|(i, w)| form(w, *i)).sum();
+    /// `W S` for samples `S` (columns `[y; φ; h, θ, Φ]`, see [`Samples`]): the kinetic-energy
+    /// form applied to each, O(grid) per mode.
+    fn apply(&self, s: &DMatrix<f64>) -> DMatrix<f64> {
+        let g = self.x.len();
+        let [wm, wme, wim] = &self.w;
         let [mf, mfe, ip, ir] = self.fuselage;
-        let ([ha, ta, pa], [hb, tb, pb]) = (a.root, b.root);
-        let fus = mf * ha * hb + mfe * (ha * tb + ta * hb) + ip * ta * tb + ir * pa * pb;
-        wing + points + fus
-    }
-
-    /// The modal assurance criterion `(aᵀWb)² / ((aᵀWa)(bᵀWb))`, 0 when either mode has no
-    /// kinetic energy in the form.
-    pub fn mac(&self, a: &Sample, b: &Sample) -> f64 {
-        let (ab, aa, bb) = (self.dot(a, b), self.dot(a, a), self.dot(b, b));
-        if aa > 0.0 && bb > 0.0 && (ab * ab).is_finite() {
-            (ab * ab / (aa * bb)).min(1.0)
-        } else {
-            0.0
+        let mut out = DMatrix::zeros(s.nrows(), s.ncols());
+        for k in 0..s.ncols() {
+            let c = s.column(k);
+            let mut o = out.column_mut(k);
+            for i in 0..g {
+                let (y, p) = (c[i], c[g + i]);
+                o[i] = wm[i] * y + wme[i] * p;
+                o[g + i] = wme[i] * y + wim[i] * p;
+            }
+            let (h, t, r) = (c[2 * g], c[2 * g + 1], c[2 * g + 2]);
+            o[2 * g] = mf * h + mfe * t;
+            o[2 * g + 1] = mfe * h + ip * t;
+            o[2 * g + 2] = ir * r;
         }
+        out
     }
 }
 
-/// One mode sampled on a grid: deflection and twist at the grid's ξ and the root motion
-/// `(h, θ, Φ)` (heave, pitch and roll of the fuselage).
-#[derive(Debug, Clone)]
-pub struct Sample {
-    pub y: Vec<f64>,
-    pub phi: Vec<f64>,
-    pub root: [f64; 3],
+/// The modes of a solution sampled on a grid: one column per mode, `[y(ξ_0..); φ(ξ_0..); h, θ,
+/// Φ]` (deflection, twist, and the fuselage's heave, pitch and roll at the root).
+pub type Samples = DMatrix<f64>;
+
+/// The basis functions evaluated on a grid, kept between solves: all of them while the basis is
+/// the same, its cantilever functions while its kind and counts are (an edit of EI or GJ
+/// reshapes only the enrichment, whose columns alone are evaluated again).
+#[derive(Debug, Clone, Default)]
+pub struct GridRows {
+    basis: Option<Arc<Basis>>,
+    y: DMatrix<f64>,
+    phi: DMatrix<f64>,
 }
 
-/// Every mode of a solution sampled on `x`: the basis rows are evaluated once per point, then
-/// each mode is a matrix product.
-pub fn sample(model: &Model, sol: &Solution, x: &[f64]) -> Vec<Sample> {
-    let basis = sol.basis();
+impl GridRows {
+    fn update(&mut self, basis: &Arc<Basis>, x: &[f64]) {
+        if let Some(b) = &self.basis
+            && Arc::ptr_eq(b, basis)
+            && self.y.nrows() == x.len()
+        {
+            return;
+        }
+        let (nd, nt) = (basis.n_bending() + 2, basis.n_torsion() + 1);
+        let (n, m) = basis.cantilever_counts();
+        let np = x.len();
+        let reuse = self.basis.as_ref().is_some_and(|b| {
+            b.kind() == basis.kind() && b.cantilever_counts() == (n, m) && self.y.nrows() == np
+        });
+        // Columns kept from the previous basis: its cantilever functions and rigid terms.
+        let (keep_d, keep_t) = if reuse { (n + 2, m + 1) } else { (0, 0) };
+        let mut y = DMatrix::zeros(np, nd);
+        let mut phi = DMatrix::zeros(np, nt);
+        if reuse {
+            y.columns_mut(0, keep_d)
+                .copy_from(&self.y.columns(0, keep_d));
+            phi.columns_mut(0, keep_t)
+                .copy_from(&self.phi.columns(0, keep_t));
+        }
+        let mut yr = vec![Jet::default(); nd - keep_d];
+        let mut pr = vec![Jet::default(); nt - keep_t];
+        for (p, &xi) in x.iter().enumerate() {
+            if reuse {
+                basis.added_rows(xi, &mut yr, &mut pr);
+            } else {
+                basis.deflection_row(xi, &mut yr);
+                basis.twist_row(xi, &mut pr);
+            }
+            for (i, j) in yr.iter().enumerate() {
+                y[(p, keep_d + i)] = j.v;
+            }
+            for (i, j) in pr.iter().enumerate() {
+                phi[(p, keep_t + i)] = j.v;
+            }
+        }
+        self.y = y;
+        self.phi = phi;
+        self.basis = Some(basis.clone());
+    }
+}
+
+/// Every mode of a solution sampled on `x` ([`Samples`]), the basis rows taken from (and kept
+/// in) `rows`: one matrix product per field.
+pub fn sample(model: &Model, sol: &Solution, x: &[f64], rows: &mut GridRows) -> Samples {
+    rows.update(sol.basis_arc(), x);
     let layout = sol.layout();
     let (nd, nt) = (layout.n_deflection(), layout.n_twist());
-    let np = x.len();
-    let mut yb = DMatrix::zeros(np, nd);
-    let mut pb = DMatrix::zeros(np, nt);
-    let mut yr = vec![Jet::default(); nd];
-    let mut pr = vec![Jet::default(); nt];
-    for (p, &xi) in x.iter().enumerate() {
-        basis.deflection_row(xi, &mut yr);
-        basis.twist_row(xi, &mut pr);
-        for (i, j) in yr.iter().enumerate() {
-            yb[(p, i)] = j.v;
-        }
-        for (i, j) in pr.iter().enumerate() {
-            pb[(p, i)] = j.v;
-        }
-    }
+    let g = x.len();
     let modes = sol.modes();
     let qd = DMatrix::from_fn(nd, modes.len(), |i, k| modes[k].q[i]);
     let qt = DMatrix::from_fn(nt, modes.len(), |i, k| modes[k].q[nd + i]);
-    let ys = yb * qd;
-    let ps = pb * qt;
+    let mut out = DMatrix::zeros(2 * g + 3, modes.len());
+    out.rows_mut(0, g).copy_from(&(&rows.y * qd));
+    out.rows_mut(g, g).copy_from(&(&rows.phi * qt));
     let root = root_functionals(model, layout);
-    modes
-        .iter()
-        .enumerate()
-        .map(|(k, m)| {
-            let f = |sp: &Vec<(usize, f64)>| sp.iter().map(|&(i, v)| v * m.q[i]).sum::<f64>();
-            Sample {
-                y: ys.column(k).iter().copied().collect(),
-                phi: ps.column(k).iter().copied().collect(),
-                root: [f(&root[0]), f(&root[1]), f(&root[2])],
-            }
-        })
-        .collect()
+    for (k, m) in modes.iter().enumerate() {
+        for (r, sp) in root.iter().enumerate() {
+            out[(2 * g + r, k)] = sp.iter().map(|&(i, v)| v * m.q[i]).sum::<f64>();
+        }
+    }
+    out
 }
 
 /// Why a solution is not compared with the baseline.
@@ -200,14 +229,33 @@ impl std::fmt::Display for NotCompared {
 }
 
 /// A baseline: its modes sampled on its grid, with its frequencies and case.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Baseline {
     case: Case,
     coupling: Coupling,
     grid: Grid,
-    samples: Vec<Sample>,
+    /// `W S` of the baseline's samples, and their norms `sᵀ W s`.
+    weighted: Samples,
+    norms: Vec<f64>,
     hz: Vec<f64>,
     rigid: Vec<bool>,
+    /// The basis rows on the grid of the last solution tracked (kept between solves).
+    rows: Mutex<GridRows>,
+}
+
+impl Clone for Baseline {
+    fn clone(&self) -> Baseline {
+        Baseline {
+            case: self.case,
+            coupling: self.coupling,
+            grid: self.grid.clone(),
+            weighted: self.weighted.clone(),
+            norms: self.norms.clone(),
+            hz: self.hz.clone(),
+            rigid: self.rigid.clone(),
+            rows: Mutex::new(GridRows::default()),
+        }
+    }
 }
 
 /// The match of one mode of the new solution.
@@ -249,15 +297,22 @@ impl Baseline {
     /// The baseline of a solution of `model`.
     pub fn of(model: &Model, sol: &Solution) -> Baseline {
         let grid = Grid::of(model);
-        let samples = sample(model, sol, grid.x());
+        let mut rows = GridRows::default();
+        let samples = sample(model, sol, grid.x(), &mut rows);
+        let weighted = grid.apply(&samples);
+        let norms = (0..samples.ncols())
+            .map(|k| samples.column(k).dot(&weighted.column(k)))
+            .collect();
         let a = sol.analysis();
         Baseline {
             case: a.case,
             coupling: a.coupling,
             grid,
-            samples,
+            weighted,
+            norms,
             hz: sol.modes().iter().map(|m| m.hz()).collect(),
             rigid: sol.modes().iter().map(|m| m.rigid).collect(),
+            rows: Mutex::new(rows),
         }
     }
 
@@ -296,7 +351,24 @@ impl Baseline {
                 not_compared: Some(why),
             };
         }
-        let now = sample(model, sol, self.grid.x());
+        let now = {
+            let mut rows = self.rows.lock().unwrap_or_else(|p| p.into_inner());
+            sample(model, sol, self.grid.x(), &mut rows)
+        };
+        // ⟨a, b⟩ for every pair, and ⟨a, a⟩: the MAC matrix from two products.
+        let cross = now.transpose() * &self.weighted;
+        let wnow = self.grid.apply(&now);
+        let norms: Vec<f64> = (0..now.ncols())
+            .map(|k| now.column(k).dot(&wnow.column(k)))
+            .collect();
+        let mac = |i: usize, j: usize| {
+            let (ab, aa, bb) = (cross[(i, j)], norms[i], self.norms[j]);
+            if aa > 0.0 && bb > 0.0 && (ab * ab).is_finite() {
+                (ab * ab / (aa * bb)).min(1.0)
+            } else {
+                0.0
+            }
+        };
         let modes = sol.modes();
         let mut out: Vec<Tracked> = modes
             .iter()
@@ -321,9 +393,7 @@ impl Baseline {
             if mine.is_empty() || theirs.is_empty() {
                 continue;
             }
-            let macs = DMatrix::from_fn(mine.len(), theirs.len(), |r, c| {
-                self.grid.mac(&now[mine[r]], &self.samples[theirs[c]])
-            });
+            let macs = DMatrix::from_fn(mine.len(), theirs.len(), |r, c| mac(mine[r], theirs[c]));
             for (r, c) in assign(&macs) {
                 let mac = macs[(r, c)];
                 if mac.is_nan() || mac <= MIN_MAC {

@@ -17,6 +17,7 @@ mod exact;
 mod flutter;
 mod flutter_cli;
 mod hostile;
+mod incremental;
 mod input_errors;
 mod lumped;
 mod model_input;

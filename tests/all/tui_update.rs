@@ -577,6 +577,7 @@ fn the_aero_block_is_edited_in_the_airplane_panel() {
     let (r, current) = a.flutter().unwrap();
     assert!(current);
     assert_eq!(r.as_ref().unwrap().branches.len(), before as usize - 1);
+}
 
 #[test]
 fn an_x_edit_out_of_order_is_refused_as_the_edited_row() {
