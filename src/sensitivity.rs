@@ -198,5 +198,19 @@ pub fn of_mode(model: &Model, sol: &Solution, i: usize) -> Option<Sensitivities>
     s.fuselage_pitch_inertia *= ms;
     s.fuselage_roll_inertia *= ms;
     s.suspension_stiffness *= ks;
+    // −0.0 (a negative scale of an exact zero) is written as 0.
+    for x in &mut s.stations {
+        for v in [&mut x.m, &mut x.me, &mut x.im, &mut x.ei, &mut x.gj] {
+            *v += 0.0;
+        }
+    }
+    for x in &mut s.point_masses {
+        for v in [&mut x.mass, &mut x.me, &mut x.im] {
+            *v += 0.0;
+        }
+    }
+    s.fuselage_mass += 0.0;
+    s.fuselage_pitch_inertia += 0.0;
+    s.fuselage_roll_inertia += 0.0;
     Some(s)
 }
