@@ -211,3 +211,50 @@ fn rigid_modes_and_out_of_range_have_none() {
     assert!(sensitivity::of_mode(&m, &sol, 0).is_none());
     assert!(sensitivity::of_mode(&m, &sol, 10_000).is_none());
 }
+
+#[cfg(all(feature = "tui", unix))]
+#[test]
+fn solve_json_sensitivities_has_every_value_and_the_sums() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_wingmodes"))
+        .args([
+            "solve",
+            "models/transport_wing.yaml",
+            "--json",
+            "--sensitivities",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let modes = v["modes"].as_array().unwrap();
+    assert!(modes[0].get("sensitivities").is_none(), "rigid: none");
+    let m = &modes[2];
+    let st = m["sensitivities"].as_array().unwrap();
+    assert_eq!(st.len(), 11);
+    assert_eq!(st[5]["station"], 5);
+    let mut stiff = m["suspension"]["stiffness"].as_f64().unwrap();
+    let mut mass = 0.0;
+    for s in st {
+        stiff += s["EI"].as_f64().unwrap() + s["GJ"].as_f64().unwrap();
+        mass += s["m"].as_f64().unwrap() + s["me"].as_f64().unwrap() + s["Im"].as_f64().unwrap();
+    }
+    let pm = &m["point_masses"][0];
+    assert_eq!(pm["name"], "engine");
+    mass += pm["mass"].as_f64().unwrap() + pm["me"].as_f64().unwrap() + pm["Im"].as_f64().unwrap();
+    let f = &m["fuselage"];
+    mass += f["mass"].as_f64().unwrap()
+        + f["pitch_inertia"].as_f64().unwrap()
+        + f["roll_inertia"].as_f64().unwrap();
+    assert!(
+        (stiff - 0.5).abs() < 1e-8 && (mass + 0.5).abs() < 1e-8,
+        "{stiff} {mass}"
+    );
+    // Without --json the flag is a usage error.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_wingmodes"))
+        .args(["solve", "models/transport_wing.yaml", "--sensitivities"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
