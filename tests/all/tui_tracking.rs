@@ -58,6 +58,11 @@ fn a_case_change_shows_no_cross_case_change() {
     assert!(t.modes.is_empty());
     let frame = render::buffer_text(&render::frame(&a, 120, 40));
     assert!(frame.contains("no Δ: baseline symmetric"), "{frame}");
+    let text = &a.message().unwrap().text;
+    assert!(
+        text.contains("baseline is symmetric, now antisymmetric: not compared"),
+        "{text}"
+    );
     // The change column (the last of the Modes panel) is empty on every row.
     for l in frame
         .lines()

@@ -322,7 +322,10 @@ fn cycle(app: &mut App, step: impl Fn(&mut Analysis), what: &str) {
         step(&mut a);
         match app.set_analysis(a) {
             Ok(()) => {
-                let text = format!("{what}: {} {}", a.case, a.coupling);
+                let mut text = format!("{what}: {} {}", a.case, a.coupling);
+                if let Some(why) = app.tracking().and_then(|t| t.not_compared) {
+                    text.push_str(&format!(" ({why})"));
+                }
                 if skipped.is_empty() {
                     app.info(text);
                 } else {
