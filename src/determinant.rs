@@ -476,10 +476,13 @@ pub fn sweep(p: &Pencil, omega_max: f64, points: usize, method: Method) -> Sweep
         };
         let in_step = count.saturating_sub(prev_count);
         let sign_change = prev_val.sign * v.sign < 0.0;
-        if in_step == 1 && sign_change {
-            // A sign change brackets the root; a failed bracket leaves it out, and the count
-            // check below reports the shortfall.
-            s.roots.extend(brent(&value, prev_w, w).ok());
+        let single = (in_step == 1 && sign_change)
+            .then(|| brent(&value, prev_w, w).ok())
+            .flatten()
+            .filter(|&r| certified(&tri, r, prev_count, count));
+        if let Some(r) = single {
+            // A sign change brackets the root, and the counts on either side of it agree.
+            s.roots.push(r);
         } else if in_step > 0 || sign_change {
             let found = isolate(&tri, &value, prev_w, w, prev_count, count);
             if in_step >= 2 {
@@ -509,6 +512,16 @@ pub fn sweep(p: &Pencil, omega_max: f64, points: usize, method: Method) -> Sweep
     s
 }
 
+/// Whether `r` is the one root between counts `below` and `above`: the Sturm counts just
+/// under and just over it say so. A zero of the LU determinant of an ill-conditioned pencil
+/// can lie off the true root (by 2e-3 on one random wing of the tests) while the count
+/// brackets the right one; such a zero is not taken, and the root is found by bisection on the
+/// count instead.
+fn certified(tri: &TridiagonalRoute, r: f64, below: usize, above: usize) -> bool {
+    const SIDE: f64 = 1e-10;
+    tri.count_below(r * (1.0 - SIDE)) == below && tri.count_below(r * (1.0 + SIDE)) == above
+}
+
 /// All roots in (a, b] given their Sturm counts at the ends: bisect on the count until each
 /// piece holds one root, then refine on the determinant (or keep bisecting on the count where
 /// the determinant does not change sign, as at a repeated root).
@@ -532,6 +545,7 @@ fn isolate(
             let (va, vb) = (value(a), value(b));
             if va.sign * vb.sign < 0.0
                 && let Ok(r) = brent(value, a, b)
+                && certified(tri, r, ca, cb)
             {
                 out.push(r);
                 continue;

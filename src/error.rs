@@ -39,6 +39,8 @@ pub enum Rule {
     NonNegative,
     /// A finite number greater than zero.
     FinitePositive,
+    /// A frequency whose square is a normal double (the determinant is evaluated at ω²).
+    SquareInRange,
     /// |Λ| below 90 degrees.
     SweepBelow90,
     /// In 0..=1 (a spanwise position ξ).
@@ -115,6 +117,10 @@ impl fmt::Display for Reason<'_> {
             Rule::Positive => write!(f, "must be > 0 (got {got})"),
             Rule::NonNegative => write!(f, "must be >= 0 (got {got})"),
             Rule::FinitePositive => write!(f, "must be a finite number > 0 (got {got})"),
+            Rule::SquareInRange => write!(
+                f,
+                "must lie between 1e-150 and 1e150, where its square is still a double (got {got})"
+            ),
             Rule::SweepBelow90 => write!(f, "|sweep| must be below 90 degrees (got {got})"),
             Rule::UnitInterval => write!(f, "must lie in 0..1 (got {got})"),
             Rule::OpenUnitInterval => write!(

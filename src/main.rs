@@ -202,7 +202,9 @@ fn main() -> ExitCode {
             } else {
                 ""
             };
-            cli::note(&format!("wingmodes: {}{hint}", f.message));
+            // One line, whatever the message quotes (a file name with a newline, a model
+            // name with an escape sequence).
+            cli::note(&format!("wingmodes: {}{hint}", cli::printable(&f.message)));
             ExitCode::from(f.code)
         }
     }
@@ -235,7 +237,7 @@ fn usage_error(e: &clap::Error) -> ExitCode {
     };
     cli::note(&format!(
         "wingmodes: {} (see wingmodes --help)",
-        wingmodes::model::short_numbers(first)
+        cli::printable(&wingmodes::model::short_numbers(first))
     ));
     ExitCode::from(cli::EXIT_USAGE)
 }

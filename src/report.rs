@@ -10,6 +10,40 @@ use crate::exact::Unpaired;
 use crate::solver::Warning;
 use crate::units::hz;
 
+/// `v` with `digits` significant figures, plain notation for everyday magnitudes (1e-4 up to
+/// 1e9) and scientific notation outside them, so no magnitude prints hundreds of digits.
+pub fn sig(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-4..9).contains(&mag) {
+        return format!("{:.*e}", digits.saturating_sub(1), v);
+    }
+    let decimals = (digits as i32 - 1 - mag).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// Text that is safe to print on one terminal line: control characters (an escape sequence in
+/// a model's name, a newline in a file name) are shown as `\u{1b}`-style escapes instead of
+/// acting on the terminal.
+pub fn printable(s: &str) -> std::borrow::Cow<'_, str> {
+    if !s.chars().any(char::is_control) {
+        return std::borrow::Cow::Borrowed(s);
+    }
+    std::borrow::Cow::Owned(
+        s.chars()
+            .map(|c| {
+                if c.is_control() {
+                    c.escape_unicode().to_string()
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect(),
+    )
+}
+
 /// Scientific notation from a signed logarithm, with `digits` decimals in the mantissa. It
 /// never overflows: a determinant of 10^450 is printed as `1.234e+450`.
 pub fn sci(d: SignedLog, digits: usize) -> String {
@@ -37,9 +71,9 @@ impl fmt::Display for SweepNote {
                 sign_changes,
             } => write!(
                 f,
-                "{roots} roots between {:.6} and {:.6} Hz (one sweep step; {sign_changes} sign change(s) seen): separated by Sturm bisection",
-                hz(from),
-                hz(to),
+                "{roots} roots between {} and {} Hz (one sweep step; {sign_changes} sign change(s) seen): separated by Sturm bisection",
+                sig(hz(from), 7),
+                sig(hz(to), 7),
             ),
             SweepNote::CountMismatch {
                 found,
@@ -47,8 +81,8 @@ impl fmt::Display for SweepNote {
                 omega_max,
             } => write!(
                 f,
-                "found {found} roots but the Sturm count is {expected} below {:.6} Hz",
-                hz(omega_max)
+                "found {found} roots but the Sturm count is {expected} below {} Hz",
+                sig(hz(omega_max), 7)
             ),
         }
     }
@@ -102,11 +136,11 @@ impl fmt::Display for Unpaired {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "the exact root search bracketed only {} of the {} roots below {:.6} Hz on a {}-point grid \
+            "the exact root search bracketed only {} of the {} roots below {} Hz on a {}-point grid \
              (roots closer than the grid step, or repeated): no exact values are paired",
             self.found,
             self.wanted,
-            hz(self.omega_max),
+            sig(hz(self.omega_max), 7),
             self.grid
         )
     }

@@ -202,7 +202,12 @@ impl Solution {
     /// [`Self::auto_omega_max`].
     pub fn omega_max(&self, model: &Model, override_omega: Option<f64>) -> Result<f64, FieldError> {
         match override_omega.or(model.analysis.omega_max) {
-            Some(w) if w.is_finite() && w > 0.0 => Ok(w),
+            Some(w) if w.is_finite() && w > 0.0 && (1e-150..=1e150).contains(&w) => Ok(w),
+            Some(w) if w.is_finite() && w > 0.0 => Err(FieldError::new(
+                Field::Setting(Setting::OmegaMax),
+                error::Rule::SquareInRange,
+                Some(Value::Real(w)),
+            )),
             Some(w) => Err(FieldError::new(
                 Field::Setting(Setting::OmegaMax),
                 error::Rule::FinitePositive,

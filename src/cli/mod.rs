@@ -178,18 +178,7 @@ pub fn note(text: &str) {
     let _ = writeln!(std::io::stderr(), "{text}");
 }
 
-/// `v` with `digits` significant figures, plain notation for everyday magnitudes.
-pub fn sig(v: f64, digits: usize) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let mag = v.abs().log10().floor() as i32;
-    if !(-4..9).contains(&mag) {
-        return format!("{:.*e}", digits.saturating_sub(1), v);
-    }
-    let decimals = (digits as i32 - 1 - mag).max(0) as usize;
-    format!("{v:.decimals$}")
-}
+pub use wingmodes::report::{printable, sig};
 
 /// The header lines of a report.
 pub fn header(l: &Loaded, sol: Option<&Solution>) -> String {
@@ -197,20 +186,20 @@ pub fn header(l: &Loaded, sol: Option<&Solution>) -> String {
     let units = if l.model.units.is_empty() {
         String::new()
     } else {
-        format!(" ({})", l.model.units)
+        format!(" ({})", printable(&l.model.units))
     };
     let coords = sol
         .map(|s| format!(", {} coordinates", s.reduction().len()))
         .unwrap_or_default();
     format!(
         "model: {}{units}\nanalysis: {}, {}, N = {}, M = {}, {}{coords}, sweep {} deg",
-        l.model.name,
+        printable(&l.model.name),
         a.case,
         a.coupling,
         a.bending_modes,
         a.torsion_modes,
         basis_text(a.basis, sol),
-        l.model.sweep_deg
+        wingmodes::model::num(l.model.sweep_deg)
     )
 }
 

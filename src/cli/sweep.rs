@@ -1,7 +1,8 @@
 //! `wingmodes sweep`: `omega_rad_s,frequency_hz,det` CSV of D(ω)/det(M_r). What the root search
 //! had to resolve goes to standard error, so standard output stays pure CSV.
 
-use wingmodes::report::sci;
+use wingmodes::model::num;
+use wingmodes::report::{sci, sig};
 use wingmodes::solver::sweep_points;
 use wingmodes::units::hz;
 
@@ -22,18 +23,24 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     let mut text = String::with_capacity(40 * points);
     text.push_str("omega_rad_s,frequency_hz,det\n");
     for (w, d) in sw.omega.iter().zip(&sw.det) {
-        text.push_str(&format!("{w},{},{}\n", hz(*w), sci(*d, 9)));
+        // Shortest text that reads back exactly, in exponent form where that is shorter
+        // (so 1e300 is not 301 digits).
+        text.push_str(&format!("{},{},{}\n", num(*w), num(hz(*w)), sci(*d, 9)));
     }
     super::emit(&text)?;
-    let roots: Vec<String> = sw.roots.iter().map(|w| format!("{:.6}", hz(*w))).collect();
+    let roots: Vec<String> = sw.roots.iter().map(|w| sig(hz(*w), 7)).collect();
+    let list = if roots.is_empty() {
+        String::new()
+    } else {
+        format!(": {} Hz", roots.join(", "))
+    };
     let mut note = format!(
-        "# {} roots below {:.6} Hz (Sturm count {}, {} rigid; {}): {} Hz",
+        "# {} roots below {} Hz (Sturm count {}, {} rigid; {}){list}",
         sw.roots.len(),
-        hz(omega_max),
+        sig(hz(omega_max), 7),
         sw.expected,
         sw.rigid,
         super::basis_text(l.analysis.basis, Some(&sol)),
-        roots.join(", ")
     );
     for n in &sw.notes {
         note.push_str(&format!("\n# note: {n}"));

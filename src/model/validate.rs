@@ -303,6 +303,13 @@ fn check_analysis(m: &Model) -> Result<(), FieldError> {
         let field = Field::Analysis(Setting::OmegaMax);
         finite(field, w)?;
         positive(field, w)?;
+        if !(1e-150..=1e150).contains(&w) {
+            return Err(FieldError::new(
+                field,
+                Rule::SquareInRange,
+                Some(Value::Real(w)),
+            ));
+        }
     }
     if let Some(p) = a.sweep_points {
         check_sweep_points(Field::Analysis(Setting::SweepPoints), p)?;

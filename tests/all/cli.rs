@@ -858,3 +858,50 @@ fn every_output_names_its_basis_and_solve_estimates_each_mode() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("expected cantilever or enriched"));
 }
+
+#[test]
+fn sweep_output_is_short_and_finite_at_any_magnitude() {
+    let m = "models/naca_tn1747_swept.yaml";
+    // Roots of a very soft wing: significant figures, not "0.000000".
+    let soft = "name: soft\nsemispan: 1\nstations:\n  - { x: 0, m: 1, me: 0, Im: 1, EI: 1.0e-14, GJ: 1.0e-14 }\n  - { x: 1, m: 1, me: 0, Im: 1, EI: 1.0e-14, GJ: 1.0e-14 }\nanalysis: { case: cantilever }\n";
+    let o = with_stdin(
+        &["sweep", "-", "--omega-max", "1e-6", "--points", "50"],
+        soft,
+    );
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(err.contains(": 2.500000e-8, "), "{err}");
+    // No roots: no empty list.
+    let o = wingmodes(&["sweep", m, "--omega-max", "1e-4"]);
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(err.trim_end().ends_with("cantilever basis)"), "{err}");
+    // A range whose square overflows (or underflows) is refused, never printed as inf.
+    for w in ["1e308", "1e-320"] {
+        let o = wingmodes(&["sweep", m, "--omega-max", w]);
+        assert_eq!(o.status.code(), Some(2), "{o:?}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains("--omega-max: must lie between"));
+    }
+    // Every number of the CSV is short (shortest round trip), even near the top of the range.
+    let csv = stdout(&wingmodes(&[
+        "sweep",
+        m,
+        "--omega-max",
+        "1e150",
+        "--points",
+        "5",
+    ]));
+    for line in csv.lines() {
+        assert!(line.len() < 80 && !line.contains("inf"), "{line}");
+    }
+}
+
+#[test]
+fn control_characters_in_names_never_reach_the_terminal() {
+    let text = "name: \"a\\u001b[2Jb\"\nsemispan: 1\nstations:\n  - { x: 0, m: 1, me: 0, Im: 1, EI: 1, GJ: 1 }\n  - { x: 1, m: 1, me: 0, Im: 1, EI: 1, GJ: 1 }\n";
+    let out = stdout(&with_stdin(&["solve", "-"], text));
+    assert!(!out.contains('\u{1b}'), "{out:?}");
+    assert!(out.contains("model: a\\u{1b}[2Jb"), "{out}");
+    // A file name with a newline: still one line.
+    let o = wingmodes(&["solve", "no such\nfile.yaml"]);
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(err.lines().count(), 1, "{err:?}");
+}

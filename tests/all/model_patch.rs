@@ -753,3 +753,22 @@ fn the_aero_block_and_station_chords_are_patched_in_place() {
     let again = patched(&out, &none, &old);
     assert_eq!(parse(&again), old);
 }
+
+#[test]
+fn a_file_with_a_byte_order_mark_loads_and_keeps_it_when_saved() {
+    // Windows editors write a UTF-8 byte-order mark; it gave "missing field `semispan`".
+    let text = "\u{feff}name: t\nsemispan: 1.0 # m\nstations:\n  - { x: 0, m: 1, me: 0, Im: 1, EI: 1, GJ: 1 }\n  - { x: 1, m: 1, me: 0, Im: 1, EI: 1, GJ: 1 }\n";
+    let old = parse(text);
+    assert_eq!(old.semispan, 1.0);
+    let mut new = old.clone();
+    new.stations[1].gj = 2.0;
+    let out = save_text(Some(&OriginalText::from(text)), &old, &new).unwrap();
+    let (gone, came) = diff(text, out.text.as_str());
+    assert_eq!(gone.len(), 1, "{}", out.text.as_str());
+    assert_eq!(came.len(), 1);
+    assert!(
+        out.text.as_str().starts_with('\u{feff}'),
+        "the mark is kept"
+    );
+    assert_eq!(&deserialize_model(out.text.as_str(), "t").unwrap(), &new);
+}
