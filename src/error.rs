@@ -229,6 +229,10 @@ pub enum LoadProblem {
     /// Reading failed.
     #[error("cannot read: {0}")]
     CannotRead(IoReason),
+    /// Nothing but white space and comments (an empty file, or standard input that was
+    /// closed or never written).
+    #[error("is empty: no model in it")]
+    Empty,
     /// Not UTF-8 text.
     #[error("is not UTF-8 text (invalid byte at line {line}, column {column})")]
     NotUtf8 { line: usize, column: usize },

@@ -15,6 +15,17 @@ pub const EXIT_PANIC: u8 = 101;
 
 pub fn run(path: Option<&Path>, ascii: bool) -> Result<(), Failure> {
     let (mut app, session) = session::open(path, true).map_err(|e| e.to_string())?;
+    // Without a terminal to draw on, the setup would write its escape codes into a file or a
+    // pipe before failing: say so at once instead. (Keys come from the controlling terminal,
+    // so standard input may be the model, `wingmodes - < wing.yaml`.)
+    use std::io::IsTerminal;
+    if !std::io::stdout().is_terminal() {
+        return Err(
+            "the workbench needs a terminal, and standard output is not one (wingmodes render MODEL prints frames without one)"
+                .to_string()
+                .into(),
+        );
+    }
     app.set_ascii(ascii);
     app.set_color(std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()));
     let (exit, kept) = terminal::run(app, session).map_err(|e| {

@@ -316,6 +316,12 @@ pub fn deserialize_model(text: &str, origin: &str) -> Result<Model, LoadError> {
     }
     // A byte-order mark (Windows editors write one) is not part of the document.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let blank = text
+        .lines()
+        .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#'));
+    if blank {
+        return Err(LoadError::new(origin, LoadProblem::Empty));
+    }
     prescan(text, &Limits::MODEL).map_err(|e| LoadError::new(origin, LoadProblem::PreScan(e)))?;
     serde_yaml::from_str::<Model>(text).map_err(|e| {
         let location = e.location();

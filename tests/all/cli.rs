@@ -905,3 +905,23 @@ fn control_characters_in_names_never_reach_the_terminal() {
     let err = String::from_utf8_lossy(&o.stderr).to_string();
     assert_eq!(err.lines().count(), 1, "{err:?}");
 }
+
+#[test]
+fn empty_input_and_a_workbench_without_a_terminal_say_so() {
+    // An empty stream (or a closed standard input, which reads as empty) was "missing field
+    // `name`".
+    fails(
+        &with_stdin(&["solve", "-"], "# only a comment\n\n"),
+        &["<stdin>: is empty: no model in it"],
+    );
+    // The workbench with its output in a file: one line, exit 1, and no escape codes in the
+    // file (they were written before the error).
+    let o = wingmodes(&["models/naca_tn1747_swept.yaml"]);
+    fails(&o, &["the workbench needs a terminal"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        o.stdout.is_empty(),
+        "{:?}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+}
