@@ -51,6 +51,7 @@
 //! | [`basis`] | cantilever bending and torsion functions (stable to N = 40) |
 //! | [`quadrature`] | Gauss–Legendre rules sized to the highest wavenumber |
 //! | [`assembly`] | full `M`, `K` over `(a0, ā0, a1..aN, b0, b1..bM)` |
+//! | [`assignment`] | the optimal one-to-one assignment (Kuhn–Munkres) for mode tracking and flutter branches |
 //! | [`boundary`] | the maps `q = T r` for each case and coupling |
 //! | [`eigen`] | the generalized symmetric eigenproblem |
 //! | [`determinant`] | `D(ω)` by LU and by the tridiagonal/Sturm route; sweeps and roots |
@@ -69,6 +70,7 @@
 //! | `tui` | the workbench (feature `tui`, on by default) |
 
 pub mod assembly;
+pub mod assignment;
 pub mod basis;
 pub mod boundary;
 pub mod convergence;
