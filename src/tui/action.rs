@@ -22,8 +22,18 @@ pub enum Action {
     Edit,
     /// Multiply the value under the cursor.
     Scale(f64),
-    InsertStation,
-    DeleteStation,
+    /// Insert a row in the focused panel: a station (Stations), a point mass (Airplane).
+    Insert,
+    /// Delete the row under the cursor of the focused panel (a station, a point mass).
+    Delete,
+    /// Start or end a selection of station rows.
+    Visual,
+    /// Split the station under the cursor into a step (two rows at one x).
+    Split,
+    /// Write the modes table and the selected mode's shape to files.
+    Export,
+    /// Scroll the help by this many lines.
+    Scroll(i16),
     CycleCase,
     CycleCoupling,
     /// Switch between the cantilever and the enriched basis.

@@ -53,6 +53,47 @@ pub fn freq(v: f64) -> String {
     format!("{v:.decimals$}")
 }
 
+/// `text` broken into lines of at most `width` characters, at spaces where it can be (a word
+/// longer than a line is split); at least one line.
+pub fn wrap(text: &str, width: usize) -> Vec<String> {
+    let width = width.max(1);
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    let mut len = 0;
+    for word in text.split(' ') {
+        let mut word: Vec<char> = word.chars().collect();
+        loop {
+            let need = if len == 0 {
+                word.len()
+            } else {
+                len + 1 + word.len()
+            };
+            if need <= width {
+                if len > 0 {
+                    line.push(' ');
+                }
+                line.extend(word.iter());
+                len = need;
+                break;
+            }
+            if len > 0 {
+                lines.push(std::mem::take(&mut line));
+                len = 0;
+                continue;
+            }
+            // A word longer than a line: as much as fits, the rest on the next.
+            let rest = word.split_off(width);
+            line.extend(word.iter());
+            lines.push(std::mem::take(&mut line));
+            word = rest;
+        }
+    }
+    if len > 0 || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -75,5 +116,21 @@ mod tests {
         assert_eq!(freq(8.648711), "8.649");
         assert_eq!(freq(125.0097), "125.0");
         assert_eq!(freq(2837.11), "2837");
+    }
+
+    #[test]
+    fn wrapping_keeps_every_character() {
+        assert_eq!(wrap("", 10), vec![""]);
+        assert_eq!(wrap("a bb ccc", 4), vec!["a bb", "ccc"]);
+        assert_eq!(wrap("abcdefghij", 4), vec!["abcd", "efgh", "ij"]);
+        let t = "refused: stations[1].x: x must not pass the next station's (got 0.6, the next is at 0.5)";
+        for w in [10, 17, 40, 80] {
+            let lines = wrap(t, w);
+            assert!(lines.iter().all(|l| l.chars().count() <= w), "{lines:?}");
+            assert_eq!(lines.concat().replace(' ', ""), t.replace(' ', ""));
+            if w >= 17 {
+                assert_eq!(lines.join(" "), t, "split only at spaces");
+            }
+        }
     }
 }

@@ -94,12 +94,16 @@ pub struct Binding {
     pub keys: Keys,
     /// What the keys do, for the help overlay and the README.
     pub what: &'static str,
-    /// For the hint line and the prompts: how many of the first keys to show, and a short
-    /// label (`Tab panel`, `Enter accept`). Rows without a hint are in the help only.
-    pub hint: Option<(usize, &'static str)>,
+    /// For the hint line and the prompts: how many of the first keys to show, a short label
+    /// (`Tab panel`, `Enter accept`) and a rank: when the hint line does not fit the width,
+    /// the hints of the highest rank are left out first (0: kept longest). Rows without a
+    /// hint are in the help only.
+    pub hint: Option<(usize, &'static str, u8)>,
 }
 
 const NORMAL: &[Mode] = &[Mode::Normal];
+/// Lines `Space` scrolls the help by.
+pub const HELP_PAGE: i16 = 10;
 const PROMPTS: &[Mode] = &[Mode::Edit, Mode::SaveAs];
 
 const fn ch(c: char) -> Key {
@@ -134,7 +138,7 @@ pub const KEYMAP: &[Binding] = &[
             (ch('k'), Action::Move(Dir::Up)),
             (ch('l'), Action::Move(Dir::Right)),
         ]),
-        what: "move the cursor (in Modes: select the mode drawn)",
+        what: "move the cursor (in Modes: select the mode drawn; with a selection: extend it)",
         hint: None,
     },
     Binding {
@@ -144,13 +148,13 @@ pub const KEYMAP: &[Binding] = &[
             (key(KeyCode::BackTab), Action::PrevPanel),
         ]),
         what: "next / previous panel",
-        hint: Some((1, "panel")),
+        hint: Some((1, "panel", 4)),
     },
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[(key(KeyCode::Enter), Action::Edit)]),
-        what: "edit the value under the cursor (type a number)",
-        hint: Some((1, "edit")),
+        what: "edit the value under the cursor (in every selected row): typing replaces it; a number sets it, *x /x +x% -x% change it",
+        hint: Some((1, "edit", 3)),
     },
     Binding {
         modes: NORMAL,
@@ -159,29 +163,41 @@ pub const KEYMAP: &[Binding] = &[
             (ch('-'), Action::Scale(1.0 / SCALE_STEP)),
             (ch('='), Action::Scale(SCALE_STEP)),
         ]),
-        what: "multiply / divide the value by 1.05 (= is +)",
-        hint: Some((2, "scale")),
+        what: "multiply / divide the value (in every selected row) by 1.05 (= is +)",
+        hint: Some((2, "scale", 5)),
     },
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[
-            (ch('i'), Action::InsertStation),
-            (ch('d'), Action::DeleteStation),
+            (ch('V'), Action::Visual),
+            (key(KeyCode::Esc), Action::Cancel),
         ]),
-        what: "insert a station (interpolated) / delete one",
-        hint: None,
+        what: "select station rows: V starts, moving extends, V or Esc ends",
+        hint: Some((1, "select", 7)),
+    },
+    Binding {
+        modes: NORMAL,
+        keys: Keys::Each(&[(ch('i'), Action::Insert), (ch('d'), Action::Delete)]),
+        what: "in Stations: insert a station (interpolated) / delete one; in Airplane: add a point mass / delete the one under the cursor",
+        hint: Some((2, "add/del", 14)),
+    },
+    Binding {
+        modes: NORMAL,
+        keys: Keys::Each(&[(ch('t'), Action::Split)]),
+        what: "split the station under the cursor into a step (two rows at one x; edit the outboard one)",
+        hint: Some((1, "step", 11)),
     },
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[(ch('c'), Action::CycleCase)]),
         what: "case: symmetric > antisymmetric > cantilever",
-        hint: Some((1, "case")),
+        hint: Some((1, "case", 9)),
     },
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[(ch('K'), Action::CycleCoupling)]),
         what: "coupling: coupled > bending > torsion",
-        hint: Some((1, "coupling")),
+        hint: Some((1, "coupling", 10)),
     },
     Binding {
         modes: NORMAL,
@@ -196,7 +212,7 @@ pub const KEYMAP: &[Binding] = &[
             (ch(']'), Action::BendingModes(1)),
         ]),
         what: "fewer / more bending functions N",
-        hint: Some((2, "N")),
+        hint: Some((2, "N", 12)),
     },
     Binding {
         modes: NORMAL,
@@ -205,7 +221,7 @@ pub const KEYMAP: &[Binding] = &[
             (ch('}'), Action::TorsionModes(1)),
         ]),
         what: "fewer / more torsion functions M",
-        hint: Some((2, "M")),
+        hint: Some((2, "M", 13)),
     },
     Binding {
         modes: NORMAL,
@@ -227,7 +243,7 @@ pub const KEYMAP: &[Binding] = &[
         modes: NORMAL,
         keys: Keys::Each(&[(ch('b'), Action::Baseline)]),
         what: "set the baseline: modes matched to it by shape (MAC) for the change column, and the flutter speed",
-        hint: Some((1, "baseline")),
+        hint: Some((1, "baseline", 6)),
     },
     Binding {
         modes: NORMAL,
@@ -239,7 +255,7 @@ pub const KEYMAP: &[Binding] = &[
         modes: NORMAL,
         keys: Keys::Each(&[(ch('u'), Action::Undo), (ctrl('r'), Action::Redo)]),
         what: "undo / redo (every edit, case, coupling, N, M)",
-        hint: Some((1, "undo")),
+        hint: Some((1, "undo", 2)),
     },
     Binding {
         modes: NORMAL,
@@ -251,25 +267,43 @@ pub const KEYMAP: &[Binding] = &[
         modes: NORMAL,
         keys: Keys::Each(&[(ch('f'), Action::ToggleFlutter)]),
         what: "flutter panel: V-g, V-f in place of the determinant chart (aero data)",
-        hint: Some((1, "flutter")),
+        hint: Some((1, "flutter", 8)),
+    },
+    Binding {
+        modes: NORMAL,
+        keys: Keys::Each(&[(ch('x'), Action::Export)]),
+        what: "export the modes table and the selected mode's shape (CSV and JSON, beside the model)",
+        hint: Some((1, "export", 8)),
     },
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[(ch('s'), Action::Save), (ch('w'), Action::SaveAs)]),
         what: "save / save as",
-        hint: Some((1, "save")),
+        hint: Some((1, "save", 1)),
     },
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[(ch('q'), Action::Quit), (ctrl('c'), Action::Quit)]),
         what: "quit (asks if there are unsaved changes)",
-        hint: Some((1, "quit")),
+        hint: Some((1, "quit", 0)),
     },
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[(ch('?'), Action::Help)]),
         what: "this help",
-        hint: Some((1, "help")),
+        hint: Some((1, "help", 0)),
+    },
+    Binding {
+        modes: &[Mode::Help],
+        keys: Keys::Each(&[
+            (key(KeyCode::Down), Action::Scroll(1)),
+            (key(KeyCode::Up), Action::Scroll(-1)),
+            (ch('j'), Action::Scroll(1)),
+            (ch('k'), Action::Scroll(-1)),
+            (ch(' '), Action::Scroll(HELP_PAGE)),
+        ]),
+        what: "scroll this help (Space: a page)",
+        hint: None,
     },
     Binding {
         modes: &[Mode::Help],
@@ -282,13 +316,13 @@ pub const KEYMAP: &[Binding] = &[
         modes: &[Mode::Edit],
         keys: Keys::Each(&[(key(KeyCode::Enter), Action::Accept)]),
         what: "accept the value (a refused one keeps the old value and says why)",
-        hint: Some((1, "accept")),
+        hint: Some((1, "accept", 0)),
     },
     Binding {
         modes: &[Mode::SaveAs],
         keys: Keys::Each(&[(key(KeyCode::Enter), Action::Accept)]),
         what: "save to the file named",
-        hint: Some((1, "save")),
+        hint: Some((1, "save", 0)),
     },
     Binding {
         modes: PROMPTS,
@@ -297,7 +331,7 @@ pub const KEYMAP: &[Binding] = &[
             (ctrl('c'), Action::Cancel),
         ]),
         what: "cancel (nothing changes)",
-        hint: Some((1, "cancel")),
+        hint: Some((1, "cancel", 0)),
     },
     Binding {
         modes: PROMPTS,
@@ -395,13 +429,13 @@ pub const KEYMAP: &[Binding] = &[
         modes: &[Mode::ConfirmQuit],
         keys: Keys::Each(&[(ch('y'), Action::QuitNow)]),
         what: "quit without saving (the edits are lost)",
-        hint: Some((1, "quit without saving")),
+        hint: Some((1, "quit without saving", 0)),
     },
     Binding {
         modes: &[Mode::ConfirmQuit],
         keys: Keys::Each(&[(ch('s'), Action::SaveAndQuit)]),
         what: "save, then quit",
-        hint: Some((1, "save and quit")),
+        hint: Some((1, "save and quit", 0)),
     },
     Binding {
         modes: &[Mode::ConfirmQuit],
@@ -410,13 +444,13 @@ pub const KEYMAP: &[Binding] = &[
             (key(KeyCode::Esc), Action::Cancel),
         ]),
         what: "stay in the workbench",
-        hint: Some((2, "stay")),
+        hint: Some((2, "stay", 0)),
     },
     Binding {
         modes: &[Mode::Overwrite],
         keys: Keys::Each(&[(ch('y'), Action::Overwrite)]),
         what: "replace the existing file",
-        hint: Some((1, "replace it")),
+        hint: Some((1, "replace it", 0)),
     },
     Binding {
         modes: &[Mode::Overwrite],
@@ -425,19 +459,19 @@ pub const KEYMAP: &[Binding] = &[
             (key(KeyCode::Esc), Action::Cancel),
         ]),
         what: "do not save",
-        hint: Some((2, "cancel")),
+        hint: Some((2, "cancel", 0)),
     },
     Binding {
         modes: &[Mode::ChangedOnDisk],
         keys: Keys::Each(&[(ch('o'), Action::Overwrite)]),
         what: "save over it (the other program's changes are lost)",
-        hint: Some((1, "overwrite")),
+        hint: Some((1, "overwrite", 0)),
     },
     Binding {
         modes: &[Mode::ChangedOnDisk],
         keys: Keys::Each(&[(ch('r'), Action::Reload)]),
         what: "read the file again, discarding the workbench's edits (asks first)",
-        hint: Some((1, "reload")),
+        hint: Some((1, "reload", 0)),
     },
     Binding {
         modes: &[Mode::ChangedOnDisk],
@@ -446,13 +480,13 @@ pub const KEYMAP: &[Binding] = &[
             (key(KeyCode::Esc), Action::Cancel),
         ]),
         what: "do not save (the edits stay; save-as remains)",
-        hint: Some((2, "cancel")),
+        hint: Some((2, "cancel", 0)),
     },
     Binding {
         modes: &[Mode::ConfirmReload],
         keys: Keys::Each(&[(ch('y'), Action::ConfirmReload)]),
         what: "discard the workbench's edits and reload",
-        hint: Some((1, "discard edits and reload")),
+        hint: Some((1, "discard edits and reload", 0)),
     },
     Binding {
         modes: &[Mode::ConfirmReload],
@@ -461,31 +495,31 @@ pub const KEYMAP: &[Binding] = &[
             (key(KeyCode::Esc), Action::Cancel),
         ]),
         what: "keep the edits (nothing is saved)",
-        hint: Some((2, "keep the edits")),
+        hint: Some((2, "keep the edits", 0)),
     },
     Binding {
         modes: &[Mode::Recover],
         keys: Keys::Each(&[(ch('r'), Action::Recover)]),
         what: "recover the unsaved edits (the file changes only when saved)",
-        hint: Some((1, "recover")),
+        hint: Some((1, "recover", 0)),
     },
     Binding {
         modes: &[Mode::Recover],
         keys: Keys::Each(&[(ch('c'), Action::Compare)]),
         what: "compare: what the recovery file changes, one field per line",
-        hint: Some((1, "compare")),
+        hint: Some((1, "compare", 0)),
     },
     Binding {
         modes: &[Mode::Recover],
         keys: Keys::Each(&[(ch('d'), Action::DiscardRecovery)]),
         what: "discard the recovery file and edit the file as it is",
-        hint: Some((1, "discard")),
+        hint: Some((1, "discard", 0)),
     },
     Binding {
         modes: &[Mode::Recover],
         keys: Keys::Each(&[(ch('q'), Action::QuitNow)]),
         what: "quit, leaving the file and the recovery file as they are",
-        hint: Some((1, "quit")),
+        hint: Some((1, "quit", 0)),
     },
     Binding {
         modes: &[Mode::Compare],
@@ -559,32 +593,117 @@ fn label_parts(b: &Binding) -> Vec<String> {
     }
 }
 
-/// The hints of a mode, in table order: `(keys, label)`, e.g. `("Tab", "panel")`.
-pub fn hints(mode: Mode) -> Vec<(String, &'static str)> {
-    bindings(mode)
-        .filter_map(|b| {
-            let (n, label) = b.hint?;
-            let Keys::Each(keys) = b.keys else {
-                return None;
-            };
-            let shown: Vec<String> = keys.iter().take(n).map(|(k, _)| k.to_string()).collect();
-            Some((shown.join(" "), label))
+/// One hint of the hint line or a prompt: its keys as shown (`+ -`), its label and its rank
+/// (see [`Binding::hint`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Hint {
+    pub keys: String,
+    pub label: &'static str,
+    pub rank: u8,
+}
+
+impl Hint {
+    fn of(b: &Binding) -> Option<Hint> {
+        let (n, label, rank) = b.hint?;
+        let Keys::Each(keys) = b.keys else {
+            return None;
+        };
+        let shown: Vec<String> = keys.iter().take(n).map(|(k, _)| k.to_string()).collect();
+        Some(Hint {
+            keys: shown.join(" "),
+            label,
+            rank,
         })
-        .collect()
+    }
+}
+
+impl std::fmt::Display for Hint {
+    /// `Tab panel`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} {}", self.keys, self.label)
+    }
+}
+
+/// The hints of a mode, in table order, e.g. `Tab panel`.
+pub fn hints(mode: Mode) -> Vec<Hint> {
+    bindings(mode).filter_map(Hint::of).collect()
 }
 
 /// The hint of the binding that asks for `action` in `mode`, e.g. `? help`.
 pub fn hint_for(mode: Mode, action: Action) -> Option<String> {
     bindings(mode)
         .find(|b| matches!(b.keys, Keys::Each(keys) if keys.iter().any(|&(_, a)| a == action)))
-        .and_then(|b| {
-            let (n, label) = b.hint?;
-            let Keys::Each(keys) = b.keys else {
-                return None;
-            };
-            let shown: Vec<String> = keys.iter().take(n).map(|(k, _)| k.to_string()).collect();
-            Some(format!("{} {label}", shown.join(" ")))
-        })
+        .and_then(Hint::of)
+        .map(|h| h.to_string())
+}
+
+/// The first key that asks for `action` in `mode`, as people read it (`i`, `Ctrl-r`).
+pub fn key_for(mode: Mode, action: Action) -> Option<String> {
+    bindings(mode).find_map(|b| match b.keys {
+        Keys::Each(keys) => keys
+            .iter()
+            .find(|&&(_, a)| a == action)
+            .map(|(k, _)| k.to_string()),
+        _ => None,
+    })
+}
+
+/// `hints` joined by `sep` in table order, leaving out the highest ranks until the text is at
+/// most `width` characters (the hints of rank 0 stay, whatever the width).
+pub fn fit_hints(hints: &[Hint], sep: &str, width: usize) -> String {
+    let mut max_rank = hints.iter().map(|h| h.rank).max().unwrap_or(0);
+    loop {
+        let text = hints
+            .iter()
+            .filter(|h| h.rank <= max_rank)
+            .map(|h| h.to_string())
+            .collect::<Vec<_>>()
+            .join(sep);
+        if text.chars().count() <= width || max_rank == 0 {
+            return text;
+        }
+        max_rank -= 1;
+    }
+}
+
+/// A line of the `?` help.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum HelpLine {
+    /// Keys and what they do.
+    Keys(String, &'static str),
+    /// A sentence.
+    Text(&'static str),
+    Blank,
+}
+
+/// How the edit prompt reads what is typed (the help says it; the prompt's refusals too).
+pub const EDIT_SYNTAX: &str = "In the edit prompt a number sets the value (-70 too); *1.1, /2, +10% and -5% change it. The prefilled value is selected: typing replaces it, a movement key keeps it for editing.";
+
+/// The `?` help: the keys of normal mode, then those of the prompts (the line editing the
+/// prompts really support), then the help's own, all from the key table.
+pub fn help_lines() -> Vec<HelpLine> {
+    let keys = |mode: Mode| {
+        bindings(mode)
+            .filter(|b| b.modes.contains(&mode))
+            .map(|b| HelpLine::Keys(key_label(b), b.what))
+            .collect::<Vec<_>>()
+    };
+    let mut out = keys(Mode::Normal);
+    out.push(HelpLine::Blank);
+    out.push(HelpLine::Text(EDIT_SYNTAX));
+    out.extend(
+        KEYMAP
+            .iter()
+            .filter(|b| b.modes.contains(&Mode::Edit))
+            .map(|b| HelpLine::Keys(key_label(b), b.what)),
+    );
+    out.push(HelpLine::Blank);
+    out.extend(keys(Mode::Help));
+    out.push(HelpLine::Blank);
+    out.push(HelpLine::Text(
+        "Zeros of D are numbered by mode; [n] is the selected one.",
+    ));
+    out
 }
 
 /// The key table as the README's markdown table: one row per binding, modes in table order.
@@ -651,7 +770,7 @@ mod tests {
             action_for(Mode::Normal, Key::ch('K')),
             Some(Action::CycleCoupling)
         );
-        assert_eq!(action_for(Mode::Normal, Key::ch('x')), None);
+        assert_eq!(action_for(Mode::Normal, Key::ch('Z')), None);
         assert_eq!(action_for(Mode::Help, Key::ch('x')), Some(Action::Cancel));
         assert_eq!(
             action_for(Mode::Edit, Key::ch('x')),

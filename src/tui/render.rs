@@ -58,6 +58,14 @@ pub fn replay(app: &mut App, keys: &[Key]) -> bool {
             Effect::SaveAs(name) => format!("not saved as {name}"),
             Effect::Reload(path) => format!("not reloaded from {}", path.display()),
             Effect::DiscardRecovery => "the recovery file was not removed".to_string(),
+            Effect::Export(e) => {
+                let names: Vec<String> = e
+                    .free_paths(|p| p.symlink_metadata().is_ok())
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect();
+                format!("not exported (would write {})", names.join(", "))
+            }
         };
         app.note(format!("render never writes files: {not_done}"));
     }

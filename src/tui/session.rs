@@ -9,10 +9,11 @@ use std::io;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
-use crate::error::LoadError;
+use crate::error::{IoReason, LoadError};
 use crate::model::{
     Expect, LoadedModel, SaveOutcome, load_for_edit, read_source, save, save_as_target, save_text,
 };
+use crate::tui::app::export::Export;
 use crate::tui::app::{App, Effect, RecoveryOffer};
 use crate::tui::recovery::{self, RecoveryFile, Subject};
 
@@ -236,7 +237,36 @@ pub fn perform(app: &mut App, session: &mut Session, effect: Effect) -> Effect {
             app.report_recovery_discarded(r);
             Effect::None
         }
+        Effect::Export(export) => {
+            app.report_exported(write_export(&export));
+            Effect::None
+        }
     }
+}
+
+/// Write an export's files under the first names none of which exists, each atomically and
+/// never over a file (one that appears meanwhile stops the export, with its name).
+fn write_export(export: &Export) -> Result<Vec<PathBuf>, String> {
+    let dir = std::fs::canonicalize(&export.dir)
+        .map_err(|e| format!("{}: {}", export.dir.display(), IoReason::of(&e)))?;
+    let export = Export {
+        dir,
+        ..export.clone()
+    };
+    let paths = export.free_paths(|p| p.symlink_metadata().is_ok());
+    for (path, file) in paths.iter().zip(&export.files) {
+        match save(path, &file.text, Expect::New) {
+            Ok(SaveOutcome::Saved(_)) => {}
+            Ok(_) => {
+                return Err(format!(
+                    "{} appeared meanwhile (not replaced)",
+                    path.display()
+                ));
+            }
+            Err(e) => return Err(e.to_string()),
+        }
+    }
+    Ok(paths)
 }
 
 fn save_to(app: &mut App, session: &mut Session, path: PathBuf, expect: Expect) -> Effect {

@@ -749,7 +749,8 @@ fn keys_may_start_with_a_hyphen() {
         "--keys",
         "-j",
     ]));
-    assert!(out.contains("stations[0].m = "), "{out}");
+    // `-` divided the root's m by 1.05 (0.025 → 0.02381); `j` moved on (and cleared the message).
+    assert!(out.contains("23.81e-3"), "{out}");
 }
 
 #[test]

@@ -103,12 +103,13 @@ fn ascii_mode_uses_ascii_only() {
 fn the_selected_cell_is_drawn_in_reverse_video() {
     let a = app_with("l");
     let buf = frame(&a, 120, 40);
-    // Stations row 0 ("  0.0000 ...") is on screen row 2; the me column starts at x = 19.
+    // Stations row 0 ("0.0000 ...") is on screen row 3, under the names and the units
+    // (in-lb-s); the me column starts at x = 19.
     let rev: Vec<u16> = (0..58)
-        .filter(|&x| buf[(x, 2)].modifier.contains(Modifier::REVERSED))
+        .filter(|&x| buf[(x, 3)].modifier.contains(Modifier::REVERSED))
         .collect();
     assert!(!rev.is_empty(), "a reversed cell");
-    let cell_text: String = rev.iter().map(|&x| buf[(x, 2)].symbol()).collect();
+    let cell_text: String = rev.iter().map(|&x| buf[(x, 3)].symbol()).collect();
     assert_eq!(
         cell_text.trim(),
         "0",
@@ -210,8 +211,9 @@ fn flutter_panel_ascii_80x24() {
 fn flutter_key_without_aero_data_80x24() {
     let t = text(&app_with("f"), 80, 24);
     assert!(t.contains("no flutter panel"), "{t}");
+    // (At 80 columns its title is the short form, `D/det(M_r), signed log, vs Hz`.)
     assert!(
-        t.contains("Determinant"),
+        t.contains("D/det(M_r)"),
         "the determinant chart stays:\n{t}"
     );
     insta::assert_snapshot!("flutter_without_aero_80x24", t);

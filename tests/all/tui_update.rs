@@ -107,7 +107,7 @@ fn invalid_edits_are_refused_and_the_old_value_kept() {
     assert!(a.message().unwrap().text.contains("not a number"));
     assert_eq!(a.model().stations[0].ei, 8.0e9);
     // x out of order, NaN.
-    press(&mut a, "hhh<Enter><BS><BS><BS>0.5<Enter>");
+    press(&mut a, "hhhh<Enter><BS><BS><BS>0.5<Enter>");
     assert_eq!(a.model().stations[0].x, 0.0);
     press(&mut a, "lll<Enter><BS><BS><BS><BS><BS><BS>NaN<Enter>");
     assert_eq!(a.model().stations[0].ei, 8.0e9);

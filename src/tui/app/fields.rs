@@ -49,10 +49,7 @@ pub fn label(field: Field, model: &Model) -> String {
         Field::Suspension(SuspensionField::Stiffness) => "spring k".into(),
         Field::Suspension(SuspensionField::E) => "spring e".into(),
         Field::PointMass(i, q) => {
-            let name = match model.point_masses.get(i).map(|p| p.name.as_str()) {
-                Some("") | None => format!("pm{}", i + 1),
-                Some(n) => n.chars().take(7).collect(),
-            };
+            let name: String = point_mass_name(model, i).chars().take(7).collect();
             let what = match q {
                 PointMassField::X => "x/L",
                 q => q.name(),
@@ -65,6 +62,14 @@ pub fn label(field: Field, model: &Model) -> String {
         Field::Aero(AeroField::LiftSlope) => "lift slope".into(),
         Field::Aero(AeroField::Modes) => "flutter modes".into(),
         other => other.to_string(),
+    }
+}
+
+/// A point mass's name, or `pm1`, `pm2`, … for one without (by its place in the list).
+pub fn point_mass_name(model: &Model, i: usize) -> String {
+    match model.point_masses.get(i).map(|p| p.name.as_str()) {
+        Some("") | None => format!("pm{}", i + 1),
+        Some(n) => n.to_string(),
     }
 }
 

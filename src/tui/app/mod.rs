@@ -5,6 +5,8 @@
 //! | `state.rs` | [`App`]: the model, the analysis, cursors, the last solution, messages; solving and validated editing |
 //! | `fields.rs` | the field registry: which model fields the panels show, in which order, with which labels |
 //! | `history.rs` | undo and redo |
+//! | `expr.rs` | what the edit prompt accepts: a number, or `*x`, `/x`, `+x%`, `-x%` |
+//! | `export.rs` | the files `x` writes: the modes table and the selected mode's shape |
 //! | `update.rs` | dispatch: key → action (through the key table) → change, returning an [`Effect`] |
 //!
 //! Nothing here touches the terminal or the disk: saving, reloading and quitting come back from
@@ -13,6 +15,8 @@
 //! runs on its own thread and hands its result back through the app's
 //! [`Waker`](crate::tui::event::Waker).
 
+pub mod export;
+pub mod expr;
 pub mod fields;
 pub mod history;
 mod state;

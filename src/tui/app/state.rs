@@ -8,15 +8,16 @@ use std::path::{Path, PathBuf};
 
 use tui_input::Input;
 
+use super::export::Export;
 use super::fields;
 use super::history::{History, UNDO_DEPTH};
 use crate::determinant::{Method, Sweep};
-use crate::error::SolveError;
+use crate::error::{FieldError, Rule, SolveError, Value};
 use crate::estimate::Estimates;
 use crate::flutter::FlutterAnalysis;
 use crate::model::{
     ChangedOnDisk, EMBEDDED_EXAMPLE, EMBEDDED_NAME, Field, FileIdentity, Layout, LoadedModel,
-    Model, OriginalText, SaveText, Saved, Station, num,
+    Model, OriginalText, PointMass, SaveText, Saved, Station, StationField, num,
 };
 use crate::sensitivity::{self, Sensitivities};
 use crate::solver::{Analysis, DEFAULT_SWEEP_POINTS, Solution, Solver, sweep_points};
@@ -59,16 +60,26 @@ impl Panel {
 #[derive(Debug, Clone)]
 pub enum InputMode {
     Normal,
-    /// Editing the value of a model field.
+    /// Editing the value of a model field (in every selected row).
     Edit {
+        /// The field under the cursor: its value is the prefilled text.
         target: Field,
         input: Input,
+        /// The prefilled text is selected: the first typed character replaces it (a movement
+        /// key keeps it for editing).
+        replace: bool,
+        /// The selected station rows, first and last, when the edit applies to the column of
+        /// `target` in each of them.
+        rows: Option<(usize, usize)>,
     },
     SaveAs {
         input: Input,
     },
     ConfirmQuit,
-    Help,
+    /// The `?` overlay, scrolled down by this many lines.
+    Help {
+        scroll: u16,
+    },
     /// Save-as onto a file that exists: replace it?
     Overwrite {
         path: PathBuf,
@@ -100,7 +111,7 @@ impl InputMode {
             InputMode::Edit { .. } => keymap::Mode::Edit,
             InputMode::SaveAs { .. } => keymap::Mode::SaveAs,
             InputMode::ConfirmQuit => keymap::Mode::ConfirmQuit,
-            InputMode::Help => keymap::Mode::Help,
+            InputMode::Help { .. } => keymap::Mode::Help,
             InputMode::Overwrite { .. } => keymap::Mode::Overwrite,
             InputMode::ChangedOnDisk { .. } => keymap::Mode::ChangedOnDisk,
             InputMode::ConfirmReload { .. } => keymap::Mode::ConfirmReload,
@@ -133,18 +144,27 @@ pub enum Effect {
     Reload(PathBuf),
     /// Remove the recovery file offered at start: the user discarded it.
     DiscardRecovery,
+    /// Write the modes table and the selected mode's shape (names chosen so that nothing is
+    /// overwritten).
+    Export(Export),
     Quit,
 }
 
 /// What one edit changed: enough to undo and redo it, and no copy of the model.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Change {
     /// A number of the model.
     Value { field: Field, old: f64, new: f64 },
+    /// Several numbers changed in one step (a column of selected rows): field, old, new.
+    Values(Vec<(Field, f64, f64)>),
     /// A station row inserted at `index`.
     InsertStation { index: usize, row: Station },
     /// The station row that was at `index`, deleted.
     DeleteStation { index: usize, row: Station },
+    /// A point mass added at `index` of the list.
+    InsertPointMass { index: usize, mass: PointMass },
+    /// The point mass that was at `index`, deleted.
+    DeletePointMass { index: usize, mass: PointMass },
     /// The analysis settings (case, coupling, N, M).
     Analysis { old: Analysis, new: Analysis },
 }
@@ -186,6 +206,9 @@ pub struct App {
     pub(super) col: usize,
     /// Airplane cursor (an [`fields::airplane_fields`] index).
     pub(super) air_row: usize,
+    /// The other end of the selection of station rows (the cursor row is one end), while
+    /// one is being made.
+    pub(super) visual: Option<usize>,
     /// Index of the selected mode in the solution.
     pub(super) selected: usize,
     /// The baseline (`b`): its modes sampled for tracking, and its frequencies.
@@ -251,6 +274,7 @@ impl App {
             row: 0,
             col: 1,
             air_row: 0,
+            visual: None,
             selected: 0,
             baseline: None,
             tracking: None,
@@ -359,6 +383,11 @@ impl App {
     /// The Airplane cursor's row.
     pub fn air_row(&self) -> usize {
         self.air_row
+    }
+
+    /// The selected station rows, first and last (inclusive), while a selection is made.
+    pub fn selection(&self) -> Option<(usize, usize)> {
+        self.visual.map(|v| (v.min(self.row), v.max(self.row)))
     }
 
     /// Index of the selected mode in the solution.
@@ -692,6 +721,26 @@ impl App {
         Effect::None
     }
 
+    /// An export wrote `paths` (or failed, why): say where.
+    pub fn report_exported(&mut self, result: Result<Vec<PathBuf>, String>) {
+        match result {
+            Ok(paths) => {
+                let dir = paths
+                    .first()
+                    .and_then(|p| p.parent())
+                    .map(|d| d.display().to_string())
+                    .unwrap_or_default();
+                let names: Vec<String> = paths
+                    .iter()
+                    .filter_map(|p| p.file_name())
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .collect();
+                self.info(format!("exported to {dir}/: {}", names.join(", ")));
+            }
+            Err(why) => self.error(format!("not exported: {why}")),
+        }
+    }
+
     /// A save could not be done; the edits stay.
     pub fn report_save_failed(&mut self, why: impl std::fmt::Display) {
         self.quit_after_save = false;
@@ -900,35 +949,59 @@ impl App {
 
     /// Apply a change to the model and analysis (`forward`), or take it back.
     fn apply(&mut self, c: &Change, forward: bool) {
-        match (*c, forward) {
-            (Change::Value { field, new, .. }, true) => {
+        match (c, forward) {
+            (&Change::Value { field, new, .. }, true) => {
                 self.model.set_value(field, new);
             }
-            (Change::Value { field, old, .. }, false) => {
+            (&Change::Value { field, old, .. }, false) => {
                 self.model.set_value(field, old);
             }
-            (Change::InsertStation { index, row }, true)
-            | (Change::DeleteStation { index, row }, false) => {
+            (Change::Values(cells), true) => {
+                for &(field, _, new) in cells {
+                    self.model.set_value(field, new);
+                }
+            }
+            (Change::Values(cells), false) => {
+                for &(field, old, _) in cells.iter().rev() {
+                    self.model.set_value(field, old);
+                }
+            }
+            (&Change::InsertStation { index, row }, true)
+            | (&Change::DeleteStation { index, row }, false) => {
                 self.model.stations.insert(index, row);
             }
-            (Change::InsertStation { index, .. }, false)
-            | (Change::DeleteStation { index, .. }, true) => {
+            (&Change::InsertStation { index, .. }, false)
+            | (&Change::DeleteStation { index, .. }, true) => {
                 self.model.stations.remove(index);
             }
-            (Change::Analysis { new, .. }, true) => self.analysis = new,
-            (Change::Analysis { old, .. }, false) => self.analysis = old,
+            (Change::InsertPointMass { index, mass }, true)
+            | (Change::DeletePointMass { index, mass }, false) => {
+                self.model.point_masses.insert(*index, mass.clone());
+            }
+            (Change::InsertPointMass { index, .. }, false)
+            | (Change::DeletePointMass { index, .. }, true) => {
+                self.model.point_masses.remove(*index);
+            }
+            (&Change::Analysis { new, .. }, true) => self.analysis = new,
+            (&Change::Analysis { old, .. }, false) => self.analysis = old,
         }
     }
 
     /// Make an edit of the model: applied in place, validated, and taken back if it breaks
-    /// the model (the reason shown). No copy of the model is made. Returns whether the model
-    /// changed.
+    /// the model (the reason shown, naming the edited field). No copy of the model is made.
+    /// Returns whether the model changed.
     pub(super) fn edit(&mut self, what: &str, change: Change) -> bool {
-        if let Change::Value { old, new, .. } = change
-            && old == new
-        {
-            return false;
-        }
+        let change = match change {
+            Change::Value { old, new, .. } if old == new => return false,
+            Change::Values(cells) => {
+                let cells: Vec<_> = cells.into_iter().filter(|c| c.1 != c.2).collect();
+                if cells.is_empty() {
+                    return false;
+                }
+                Change::Values(cells)
+            }
+            c => c,
+        };
         self.apply(&change, true);
         if let Err(mut e) = self.model.validate() {
             // An x edit that puts the row out of order is refused as that row's, not as the
@@ -943,6 +1016,7 @@ impl App {
                 e = local;
             }
             self.apply(&change, false);
+            let e = blame_edited(e, &change, &self.model);
             self.error(format!("refused: {e}"));
             return false;
         }
@@ -1030,6 +1104,65 @@ impl App {
                 new: v,
             },
         )
+    }
+}
+
+/// The validation error of an edit, naming a field the edit changed where the rule that broke
+/// is about the order of the stations: moving `stations[1].x` past `stations[2].x` is
+/// reported on `stations[1].x` (validation, which reads the rows in order, finds it at
+/// `stations[2]`). `model` is the model before the edit.
+fn blame_edited(e: FieldError, change: &Change, model: &Model) -> FieldError {
+    let edited: Vec<(usize, f64)> = match change {
+        &Change::Value {
+            field: Field::Station(i, StationField::X),
+            new,
+            ..
+        } => vec![(i, new)],
+        Change::Values(cells) => cells
+            .iter()
+            .filter_map(|c| match c.0 {
+                Field::Station(i, StationField::X) => Some((i, c.2)),
+                _ => None,
+            })
+            .collect(),
+        _ => return e,
+    };
+    let Field::Station(j, StationField::X) = e.path else {
+        return e;
+    };
+    if edited.iter().any(|&(i, _)| i == j) {
+        return e;
+    }
+    let x_of = |k: usize| {
+        edited
+            .iter()
+            .find(|&&(i, _)| i == k)
+            .map(|&(_, x)| x)
+            .or_else(|| model.stations.get(k).map(|s| s.x))
+    };
+    match e.rule {
+        // Row j is below row j - 1, which the edit moved past it.
+        Rule::NotDecreasing { .. } if j >= 1 && edited.iter().any(|&(i, _)| i == j - 1) => {
+            let (Some(x), Some(next)) = (x_of(j - 1), x_of(j)) else {
+                return e;
+            };
+            FieldError::new(
+                Field::Station(j - 1, StationField::X),
+                Rule::NotAboveNext { next },
+                Some(Value::Real(x)),
+            )
+        }
+        // Three rows at one x: name the first of them the edit moved there.
+        Rule::AtMostTwoAtOneX => match edited
+            .iter()
+            .map(|&(i, _)| i)
+            .filter(|&i| i + 2 >= j && i < j)
+            .min()
+        {
+            Some(i) => FieldError::new(Field::Station(i, StationField::X), e.rule, e.value),
+            None => e,
+        },
+        _ => e,
     }
 }
 

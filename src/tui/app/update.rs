@@ -3,9 +3,10 @@
 
 use tui_input::Input;
 
+use super::expr::{self, EditExpr};
 use super::fields::{self, STATION_COLUMNS};
 use super::state::{App, Change, Effect, InputMode, MAX_PROMPT_CHARS, Panel};
-use crate::model::{MAX_MODES, num};
+use crate::model::{Field, MAX_MODES, PointMass, PointMassField, StationField, num};
 use crate::solver::Analysis;
 use crate::tui::action::{Action, Dir, InputRequest};
 use crate::tui::input::Key;
@@ -24,8 +25,10 @@ pub fn handle_key(app: &mut App, key: Key) -> Effect {
     }
 }
 
-/// Apply one action. Pure apart from the returned effect.
+/// Apply one action. Pure apart from the returned effect. The status message is about the
+/// last action: every action clears it first (and may set its own).
 pub fn update(app: &mut App, action: Action) -> Effect {
+    app.message = None;
     let effect = act(app, action);
     app.refresh_derived();
     effect
@@ -34,12 +37,38 @@ pub fn update(app: &mut App, action: Action) -> Effect {
 fn act(app: &mut App, action: Action) -> Effect {
     match action {
         Action::Move(d) => move_cursor(app, d),
-        Action::NextPanel => app.focus = app.focus.next(),
-        Action::PrevPanel => app.focus = app.focus.prev(),
+        Action::NextPanel => {
+            app.visual = None;
+            app.focus = app.focus.next()
+        }
+        Action::PrevPanel => {
+            app.visual = None;
+            app.focus = app.focus.prev()
+        }
         Action::Edit => open_edit(app),
         Action::Scale(f) => scale(app, f),
-        Action::InsertStation => insert_station(app),
-        Action::DeleteStation => delete_station(app),
+        Action::Insert => match app.focus {
+            Panel::Stations => insert_station(app),
+            Panel::Airplane => add_point_mass(app),
+            Panel::Modes => app.info("i and d add and delete rows in Stations and Airplane (Tab)"),
+        },
+        Action::Delete => match app.focus {
+            Panel::Stations => delete_station(app),
+            Panel::Airplane => delete_point_mass(app),
+            Panel::Modes => app.info("i and d add and delete rows in Stations and Airplane (Tab)"),
+        },
+        Action::Visual => visual(app),
+        Action::Split => split_station(app),
+        Action::Export => match super::export::export(app) {
+            Some(e) => return Effect::Export(e),
+            None => app.error("nothing to export: the model has no solution yet"),
+        },
+        Action::Scroll(d) => {
+            if let InputMode::Help { scroll } = &mut app.mode {
+                let last = crate::tui::keymap::help_lines().len().saturating_sub(1) as i32;
+                *scroll = (*scroll as i32 + d as i32).clamp(0, last) as u16;
+            }
+        }
         Action::CycleCase => cycle(app, |a| a.case = a.case.next(), "case"),
         Action::CycleCoupling => cycle(app, |a| a.coupling = a.coupling.next(), "coupling"),
         Action::CycleBasis => {
@@ -95,7 +124,7 @@ fn act(app: &mut App, action: Action) -> Effect {
             app.quit_after_save = true;
             return save(app);
         }
-        Action::Help => app.mode = InputMode::Help,
+        Action::Help => app.mode = InputMode::Help { scroll: 0 },
         Action::ToggleUnits => app.show_rad = !app.show_rad,
         Action::ToggleFlutter => app.toggle_flutter(),
         Action::Input(req) => input(app, req),
@@ -136,6 +165,10 @@ fn cancel(app: &mut App) {
     let was = std::mem::replace(&mut app.mode, InputMode::Normal);
     match was {
         InputMode::Compare { .. } => app.mode = InputMode::Recover,
+        InputMode::Normal if app.visual.is_some() => {
+            app.visual = None;
+            app.info("selection ended");
+        }
         InputMode::Overwrite { .. }
         | InputMode::ChangedOnDisk { .. }
         | InputMode::ConfirmReload { .. } => {
@@ -151,6 +184,13 @@ fn cancel(app: &mut App) {
 /// [`MAX_PROMPT_CHARS`] in all; in normal mode it means nothing, and the status bar says so
 /// (a paste is never read as keys).
 pub fn paste(app: &mut App, text: &str) {
+    if let InputMode::Edit { input, replace, .. } = &mut app.mode
+        && *replace
+    {
+        // The prefilled value is selected: a paste replaces it.
+        *replace = false;
+        input.handle(InputRequest::DeleteLine);
+    }
     let (InputMode::Edit { input, .. } | InputMode::SaveAs { input }) = &mut app.mode else {
         let n = text.chars().count();
         app.error(format!(
@@ -179,6 +219,22 @@ pub fn paste(app: &mut App, text: &str) {
     }
 }
 
+/// The selected station rows, when the focus is on Stations and a selection is being made.
+fn selected_rows(app: &App) -> Option<(usize, usize)> {
+    (app.focus == Panel::Stations)
+        .then(|| app.selection())
+        .flatten()
+}
+
+/// `stations[5..=10].GJ` (or `stations[5].GJ` for one row).
+fn rows_name(first: usize, last: usize, q: StationField) -> String {
+    if first == last {
+        Field::Station(first, q).to_string()
+    } else {
+        format!("stations[{first}..={last}].{}", q.name())
+    }
+}
+
 fn open_edit(app: &mut App) {
     match app.current_target() {
         Some(t) => {
@@ -186,33 +242,102 @@ fn open_edit(app: &mut App) {
             app.mode = InputMode::Edit {
                 target: t,
                 input: Input::new(text),
+                replace: true,
+                rows: selected_rows(app),
             };
         }
         None => app.info("select a value in Stations or Airplane to edit (Tab)"),
     }
 }
 
-fn scale(app: &mut App, f: f64) {
-    match app.current_target() {
-        Some(t) => {
-            let v = app.value_of(t);
-            if v == 0.0 {
-                app.error("the value is 0: scaling keeps it 0 (Enter to type a value)");
-            } else if fields::is_count(t) {
-                // A count: the nearest whole number, and at least one step.
-                let n = (v * f).round();
-                let n = match (n == v, f > 1.0) {
-                    (false, _) => n,
-                    (true, true) => v + 1.0,
-                    (true, false) => v - 1.0,
-                };
-                app.set_value(t, n);
+/// Apply an edit to the field under the cursor, or to its column in every selected row (one
+/// undo step; refused as a whole when any cell would break the model).
+fn apply_edit(app: &mut App, target: Field, rows: Option<(usize, usize)>, e: EditExpr) {
+    match (target, rows) {
+        (Field::Station(_, q), Some((first, last))) => {
+            let cells: Vec<(Field, f64, f64)> = (first..=last)
+                .map(|r| {
+                    let f = Field::Station(r, q);
+                    let old = app.value_of(f);
+                    (f, old, e.apply(old))
+                })
+                .collect();
+            let n = cells.len();
+            let name = rows_name(first, last, q);
+            let what = if e.is_relative() {
+                format!("{name} {e} ({n} rows)")
             } else {
-                app.set_value(t, v * f);
+                format!("{name} = {e} ({n} rows)")
+            };
+            if !app.edit(&what, Change::Values(cells)) && app.message.is_none() {
+                app.info(format!(
+                    "{name}: nothing changed (every value stays as it is)"
+                ));
             }
         }
-        None => app.info("+/- scale the value under the cursor in Stations or Airplane"),
+        _ => {
+            let old = app.value_of(target);
+            let name = fields::describe(target, &app.model);
+            if e.is_relative() && old == 0.0 {
+                app.error(format!(
+                    "{name} is 0, so {e} keeps it 0 (type a number to set it)"
+                ));
+                return;
+            }
+            let new = e.apply(old);
+            if fields::is_count(target) {
+                // A count: whole numbers only (a fraction is refused there, with the reason).
+                app.set_value(target, new);
+                return;
+            }
+            let what = if e.is_relative() {
+                format!("{name} = {} ({e})", num(new))
+            } else {
+                format!("{name} = {}", num(new))
+            };
+            if !app.edit(
+                &what,
+                Change::Value {
+                    field: target,
+                    old,
+                    new,
+                },
+            ) && app.message.is_none()
+            {
+                app.info(format!("{name} = {}: nothing changed", num(old)));
+            }
+        }
     }
+}
+
+fn scale(app: &mut App, f: f64) {
+    let Some(t) = app.current_target() else {
+        app.info("+/- scale the value under the cursor in Stations or Airplane");
+        return;
+    };
+    let rows = selected_rows(app);
+    let e = if f >= 1.0 {
+        EditExpr::Times(f)
+    } else {
+        EditExpr::Divide(1.0 / f)
+    };
+    let v = app.value_of(t);
+    if rows.is_none() && v == 0.0 {
+        app.error("the value is 0: scaling keeps it 0 (Enter to type a value)");
+        return;
+    }
+    if fields::is_count(t) {
+        // A count: the nearest whole number, and at least one step.
+        let n = (v * f).round();
+        let n = match (n == v, f > 1.0) {
+            (false, _) => n,
+            (true, true) => v + 1.0,
+            (true, false) => v - 1.0,
+        };
+        app.set_value(t, n);
+        return;
+    }
+    apply_edit(app, t, rows, e);
 }
 
 fn select_mode(app: &mut App, n: usize) {
@@ -237,8 +362,9 @@ fn save(app: &mut App) -> Effect {
     }
 }
 
-/// Undo (`back`) or redo one change.
+/// Undo (`back`) or redo one change (a selection ends: the rows may have moved).
 fn travel(app: &mut App, back: bool) {
+    app.visual = None;
     let text = match (app.travel(back), back) {
         (true, true) => "undone",
         (true, false) => "redone",
@@ -278,7 +404,136 @@ fn move_cursor(app: &mut App, d: Dir) {
     }
 }
 
+/// `V`: start a selection of station rows at the cursor, or end the one being made.
+fn visual(app: &mut App) {
+    if app.focus != Panel::Stations {
+        app.info("V selects station rows: Tab to Stations first");
+        return;
+    }
+    if app.visual.take().is_some() {
+        app.info("selection ended");
+        return;
+    }
+    app.visual = Some(app.row);
+    let q = fields::station_column(app.col);
+    app.info(format!(
+        "selecting stations from row {}: move to extend; Enter, + and - act on the {} column of every selected row; V or Esc ends",
+        app.row,
+        q.name()
+    ));
+}
+
+/// `t`: split the station under the cursor into a step, two rows at its x with its values;
+/// the cursor goes to the outboard one, which describes the wing from there out.
+fn split_station(app: &mut App) {
+    if app.focus != Panel::Stations {
+        app.info("t splits a station into a step: Tab to Stations first");
+        return;
+    }
+    app.visual = None;
+    let st = &app.model.stations;
+    let r = app.row.min(st.len() - 1);
+    let x = st[r].x;
+    if r == 0 || r + 1 == st.len() {
+        app.error(format!(
+            "refused: a step needs wing on both sides, and stations[{r}] is the {} (x/L = {}): split an inner station",
+            if r == 0 { "root" } else { "tip" },
+            num(x)
+        ));
+        return;
+    }
+    if st[r - 1].x == x || st[r + 1].x == x {
+        let other = if st[r - 1].x == x { r - 1 } else { r + 1 };
+        app.error(format!(
+            "refused: stations[{r}] and stations[{other}] already make a step at x/L = {} (at most two rows share one x)",
+            num(x)
+        ));
+        return;
+    }
+    let row = st[r];
+    let what = format!(
+        "split stations[{r}] into a step at x/L = {}: row {r} ends the inboard part, row {} (the cursor) starts the outboard one",
+        num(x),
+        r + 1
+    );
+    if app.edit(&what, Change::InsertStation { index: r + 1, row }) {
+        app.row = r + 1;
+    }
+}
+
+/// Position of a point mass added with `i`: mid-span.
+pub const NEW_POINT_MASS_X: f64 = 0.5;
+/// Mass of a point mass added with `i`, as a fraction of the wing's own mass.
+pub const NEW_POINT_MASS_SHARE: f64 = 0.01;
+
+/// `i` in Airplane: add a small point mass at mid-span (1 % of the wing's mass, rounded to two
+/// figures; me = Im = 0, so it validates whatever the units), named `mass1`, `mass2`, … .
+fn add_point_mass(app: &mut App) {
+    let m = &app.model;
+    let carried: f64 = m.fuselage.mass + m.point_masses.iter().map(|p| p.mass).sum::<f64>();
+    let wing = m.total_mass() - carried;
+    let base = if wing > 0.0 { wing } else { m.total_mass() };
+    let mass = round_figures(NEW_POINT_MASS_SHARE * base, 2);
+    let name = (1..)
+        .map(|k| format!("mass{k}"))
+        .find(|n| !m.point_masses.iter().any(|p| &p.name == n))
+        .unwrap_or_default();
+    let index = m.point_masses.len();
+    let pm = PointMass {
+        name: name.clone(),
+        x: NEW_POINT_MASS_X,
+        mass,
+        me: 0.0,
+        im: 0.0,
+    };
+    let what = format!(
+        "added point mass {name} at x/L = {} with mass {} (1 % of the wing's), me = Im = 0: edit its rows",
+        num(NEW_POINT_MASS_X),
+        num(mass)
+    );
+    if app.edit(&what, Change::InsertPointMass { index, mass: pm }) {
+        let field = Field::PointMass(index, PointMassField::Mass);
+        if let Some(row) = fields::airplane_fields(&app.model)
+            .iter()
+            .position(|&f| f == field)
+        {
+            app.air_row = row;
+        }
+    }
+}
+
+/// `d` in Airplane: delete the point mass under the cursor.
+fn delete_point_mass(app: &mut App) {
+    let Some(Field::PointMass(i, _)) = app.current_target() else {
+        app.error(
+            "d deletes the point mass under the cursor; the geometry, fuselage and spring stay (set a value to 0 to remove it)",
+        );
+        return;
+    };
+    let mass = app.model.point_masses[i].clone();
+    let what = format!(
+        "deleted point mass {} at x/L = {} (u brings it back)",
+        fields::point_mass_name(&app.model, i),
+        num(mass.x)
+    );
+    if app.edit(&what, Change::DeletePointMass { index: i, mass }) {
+        let len = fields::airplane_fields(&app.model).len();
+        app.air_row = app.air_row.min(len.saturating_sub(1));
+    }
+}
+
+/// `v` rounded to `n` significant figures.
+fn round_figures(v: f64, n: i32) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    format!("{:.*e}", (n.max(1) - 1) as usize, v)
+        .parse()
+        .unwrap_or(v)
+}
+
 fn insert_station(app: &mut App) {
+    app.visual = None;
     let st = &app.model.stations;
     let r = app.row.min(st.len() - 1);
     // Split the interval after the cursor, or before it at the tip; never a step (zero length).
@@ -301,6 +556,7 @@ fn insert_station(app: &mut App) {
 }
 
 fn delete_station(app: &mut App) {
+    app.visual = None;
     let n = app.model.stations.len();
     let r = app.row;
     if r == 0 || r + 1 >= n {
@@ -364,25 +620,60 @@ fn change_terms(app: &mut App, delta: i8, bending: bool) {
     }
 }
 
+/// Line editing in the open prompt. While the edit prompt's prefilled value is selected, a
+/// typed character replaces it, a deletion clears it (`Ctrl-y` brings it back), and a
+/// movement keeps it for editing.
 fn input(app: &mut App, req: InputRequest) {
-    if let InputMode::Edit { input, .. } | InputMode::SaveAs { input } = &mut app.mode {
-        input.handle(req);
+    match &mut app.mode {
+        InputMode::Edit { input, replace, .. } => {
+            if std::mem::take(replace) {
+                match req {
+                    InputRequest::InsertChar(_) => {
+                        input.handle(InputRequest::DeleteLine);
+                        input.handle(req);
+                    }
+                    InputRequest::DeletePrevChar
+                    | InputRequest::DeleteNextChar
+                    | InputRequest::DeletePrevWord
+                    | InputRequest::DeleteNextWord
+                    | InputRequest::DeleteLine
+                    | InputRequest::DeleteTillEnd
+                    | InputRequest::DeleteFromStart => {
+                        input.handle(InputRequest::DeleteLine);
+                    }
+                    _ => {
+                        input.handle(req);
+                    }
+                }
+            } else {
+                input.handle(req);
+            }
+        }
+        InputMode::SaveAs { input } => {
+            input.handle(req);
+        }
+        _ => {}
     }
 }
 
 fn accept(app: &mut App) -> Effect {
     match std::mem::replace(&mut app.mode, InputMode::Normal) {
-        InputMode::Edit { target, input } => {
+        InputMode::Edit {
+            target,
+            input,
+            rows,
+            ..
+        } => {
             // A refused edit closes the prompt; the old value stays and the status bar says why.
-            let text = input.value().trim().to_string();
-            match text.parse::<f64>() {
-                Ok(v) => {
-                    app.set_value(target, v);
+            match expr::parse(input.value()) {
+                Ok(e) => apply_edit(app, target, rows, e),
+                Err(why) => {
+                    let name = match (target, rows) {
+                        (Field::Station(_, q), Some((a, b))) => rows_name(a, b, q),
+                        _ => fields::describe(target, &app.model),
+                    };
+                    app.error(format!("refused: {name}: {why}"))
                 }
-                Err(_) => app.error(format!(
-                    "refused: {}: '{text}' is not a number",
-                    fields::describe(target, &app.model)
-                )),
             }
         }
         InputMode::SaveAs { input } => {

@@ -7,10 +7,12 @@ use ratatui::Frame;
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::Style;
+use ratatui::symbols::Marker;
 use ratatui::widgets::Paragraph;
-use ratatui::widgets::canvas::{Canvas, Line as CLine};
+use ratatui::widgets::canvas::{Canvas, Context, Line as CLine};
 
 use super::Theme;
+use super::theme::Element;
 use crate::determinant::Sweep;
 use crate::solver::Solution;
 use crate::tui::app::App;
@@ -61,44 +63,76 @@ impl Chart {
         }
     }
 
-    /// The zero line, the zero markers (the selected one on top) and the curve.
-    fn canvas<'a>(
-        &'a self,
-        selected: usize,
-        theme: &'a Theme,
-    ) -> Canvas<'a, impl Fn(&mut ratatui::widgets::canvas::Context) + 'a> {
+    /// The zero line, the zero markers, the curve and the selected zero's marker on top, each
+    /// a canvas of its own so that each can have its own glyph (`--ascii`).
+    fn render(&self, f: &mut Frame, plot: Rect, selected: usize, theme: &Theme) {
         let (xmax, ymax) = (self.xmax, self.ymax);
-        Canvas::default()
-            .marker(theme.marker())
-            .x_bounds([0.0, xmax])
-            .y_bounds([-ymax, ymax])
-            .paint(move |ctx| {
-                ctx.draw(&CLine::new(0.0, 0.0, xmax, 0.0, theme.marker_color(false)));
-                for &(x, i) in &self.zeros {
-                    if i != selected {
-                        ctx.draw(&CLine::new(x, -ymax, x, ymax, theme.marker_color(false)));
+        f.render_widget(
+            canvas(
+                theme.marker_of(Element::Axis),
+                [0.0, xmax],
+                [-ymax, ymax],
+                |ctx: &mut Context| {
+                    ctx.draw(&CLine::new(0.0, 0.0, xmax, 0.0, theme.marker_color(false)));
+                },
+            ),
+            plot,
+        );
+        f.render_widget(
+            canvas(
+                theme.marker_of(Element::Marker),
+                [0.0, xmax],
+                [-ymax, ymax],
+                |ctx: &mut Context| {
+                    for &(x, i) in &self.zeros {
+                        if i != selected {
+                            ctx.draw(&CLine::new(x, -ymax, x, ymax, theme.marker_color(false)));
+                        }
                     }
-                }
-                ctx.layer();
-                for w in self.points.windows(2) {
-                    ctx.draw(&CLine::new(w[0].0, w[0].1, w[1].0, w[1].1, theme.curve()));
-                }
-                ctx.layer();
-                for &(x, i) in &self.zeros {
-                    if i == selected {
-                        ctx.draw(&CLine::new(x, -ymax, x, ymax, theme.marker_color(true)));
+                },
+            ),
+            plot,
+        );
+        f.render_widget(
+            canvas(
+                theme.marker_of(Element::Curve),
+                [0.0, xmax],
+                [-ymax, ymax],
+                |ctx: &mut Context| {
+                    for w in self.points.windows(2) {
+                        ctx.draw(&CLine::new(w[0].0, w[0].1, w[1].0, w[1].1, theme.curve()));
                     }
-                }
-            })
+                },
+            ),
+            plot,
+        );
+        f.render_widget(
+            canvas(
+                theme.marker_of(Element::Selected),
+                [0.0, xmax],
+                [-ymax, ymax],
+                |ctx: &mut Context| {
+                    for &(x, i) in &self.zeros {
+                        if i == selected {
+                            ctx.draw(&CLine::new(x, -ymax, x, ymax, theme.marker_color(true)));
+                        }
+                    }
+                },
+            ),
+            plot,
+        );
     }
 }
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let unit = if app.show_rad() { "rad/s" } else { "Hz" };
-    let block = theme.block(
+    let titles = [
         format!("Determinant D/det(M_r), signed log, vs {unit}"),
-        false,
-    );
+        format!("D/det(M_r), signed log, vs {unit}"),
+        format!("D/det(M_r) vs {unit}"),
+        format!("D vs {unit}"),
+    ];
+    let block = theme.block_fit(&titles, area.width, false);
     let inner = block.inner(area);
     f.render_widget(block, area);
     let (Some(sweep), Some(sol)) = (app.sweep(), app.solution()) else {
@@ -116,7 +150,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     ])
     .areas(inner);
     let [ylab, plot] = Layout::horizontal([Constraint::Length(6), Constraint::Min(1)]).areas(mid);
-    f.render_widget(chart.canvas(app.selected(), theme), plot);
+    chart.render(f, plot, app.selected(), theme);
     mode_numbers(
         f.buffer_mut(),
         &chart,
@@ -195,4 +229,18 @@ fn x_labels(f: &mut Frame, axis: Rect, xmax: f64, unit: &str, theme: &Theme) {
     f.buffer_mut().set_string(mx, axis.y, &mid, theme.dim());
     let rx = (axis.x + axis.width).saturating_sub(right.len() as u16);
     f.buffer_mut().set_string(rx, axis.y, &right, theme.dim());
+}
+
+/// A canvas over `x × y` drawn with `marker`.
+fn canvas<F: Fn(&mut Context)>(
+    marker: Marker,
+    x: [f64; 2],
+    y: [f64; 2],
+    paint: F,
+) -> Canvas<'static, F> {
+    Canvas::default()
+        .marker(marker)
+        .x_bounds(x)
+        .y_bounds(y)
+        .paint(paint)
 }

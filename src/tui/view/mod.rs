@@ -11,6 +11,7 @@ pub mod shape;
 pub mod stations;
 pub mod status;
 pub mod theme;
+pub mod units;
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -24,6 +25,8 @@ pub const MIN_WIDTH: u16 = 80;
 pub const MIN_HEIGHT: u16 = 24;
 /// Width from which Stations, Airplane and Modes sit side by side.
 const WIDE: u16 = 118;
+/// Width the Modes list needs for n, Hz, the content and the change column (and borders).
+const MODES_MIN: u16 = 27;
 
 /// Draw the whole workbench.
 pub fn draw(f: &mut Frame, app: &App) {
@@ -37,14 +40,21 @@ pub fn draw(f: &mut Frame, app: &App) {
         f.render_widget(Paragraph::new(text).wrap(Wrap { trim: true }), area);
         return;
     }
+    let status_h = status::height(app, area.width, area.height);
     let [main, status_area] =
-        Layout::vertical([Constraint::Min(0), Constraint::Length(2)]).areas(area);
-    let wanted = app.model().stations.len() as u16 + 4;
+        Layout::vertical([Constraint::Min(0), Constraint::Length(status_h)]).areas(area);
+    let wanted = app.model().stations.len() as u16 + 3 + stations::header_lines(app);
     let top_h = (main.height * 45 / 100).max(9).min(wanted.max(12));
     let [top, bottom] =
         Layout::vertical([Constraint::Length(top_h), Constraint::Min(0)]).areas(main);
 
-    let stations_w = stations::WIDTH;
+    // The Stations panel narrows its columns where the Modes list would lose its content
+    // column otherwise (80 columns: 53 + 27).
+    let stations_w = if area.width >= stations::WIDTH + MODES_MIN {
+        stations::WIDTH
+    } else {
+        stations::NARROW_WIDTH
+    };
     if area.width >= WIDE {
         let [s, a, m] = Layout::horizontal([
             Constraint::Length(stations_w),
@@ -76,7 +86,7 @@ pub fn draw(f: &mut Frame, app: &App) {
     shape::draw(f, s, app, &theme);
     status::draw(f, status_area, app, &theme);
     match app.mode() {
-        InputMode::Help => help::draw(f, area, &theme),
+        InputMode::Help { scroll } => help::draw(f, area, *scroll, &theme),
         InputMode::Recover | InputMode::Compare { .. } => recovery::draw(f, area, app, &theme),
         _ => {}
     }

@@ -62,13 +62,14 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         return;
     };
     let inner = area.width.saturating_sub(2);
-    // n, Hz and Δ% always; the estimate from 27 columns, content from 34, rad/s from 43.
+    // n, Hz and Δ% always; the content from 25 columns, the estimate from 34, rad/s from 43.
     // Against a baseline the matched mode and the MAC come first: content from 25, the match
     // from 34, the estimate from 43, rad/s from 52.
     let (with_err, with_content, with_match, with_rad) = if compared.is_some() {
         (inner >= 43, inner >= 25, inner >= 34, inner >= 52)
     } else {
-        (inner >= 27, inner >= 34, false, inner >= 43)
+        // Without a baseline the content first (it says which mode is torsion at 80x24).
+        (inner >= 34, inner >= 25, false, inner >= 43)
     };
     let mut widths = vec![Constraint::Length(3), Constraint::Length(7)];
     let mut head = vec![" n".to_string(), "     Hz".to_string()];

@@ -1,13 +1,18 @@
 //! The mode shape chart of the selected mode: bending y(x/L) as a line and twist φ(x/L) as
 //! dots, each scaled to its own maximum (the maxima and their ratio are printed), nodes of both
-//! curves marked on the axis with their own glyphs.
+//! curves marked on the axis with their own glyphs, and below the plot the axis of x/L with
+//! ticks and a marker at each point mass's station. The legend and the title shorten to fit.
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::Style;
+use ratatui::symbols::Marker;
+use ratatui::text::Span;
 use ratatui::widgets::Paragraph;
-use ratatui::widgets::canvas::{Canvas, Line as CLine};
+use ratatui::widgets::canvas::{Canvas, Context, Line as CLine};
 
 use super::Theme;
+use super::theme::Element;
 use crate::shapes::{self, Shape};
 use crate::tui::app::App;
 use crate::tui::format::{eng, freq};
@@ -24,52 +29,149 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         f.render_widget(theme.block("Mode shape", false), area);
         return;
     };
-    let title = if mode.rigid {
-        format!("Mode {} rigid body", mode.n)
+    let titles = if mode.rigid {
+        vec![
+            format!("Mode {} rigid body", mode.n),
+            format!("Mode {} rigid", mode.n),
+        ]
     } else {
-        format!(
-            "Mode {}: {} Hz, {}",
-            mode.n,
-            freq(mode.hz()),
-            mode.content()
-        )
+        vec![
+            format!(
+                "Mode {}: {} Hz, {}",
+                mode.n,
+                freq(mode.hz()),
+                mode.content()
+            ),
+            format!("Mode {}: {} Hz", mode.n, freq(mode.hz())),
+            format!("{} Hz", freq(mode.hz())),
+        ]
     };
-    let block = theme.block(title, false);
+    let block = theme.block_fit(&titles, area.width, false);
     let inner = block.inner(area);
     f.render_widget(block, area);
-    if inner.width < 10 || inner.height < 4 {
+    if inner.width < 10 || inner.height < 5 {
         return;
     }
     let s = sol.shape(app.selected(), POINTS);
-    let [legend, plot] = Layout::vertical([Constraint::Length(1), Constraint::Min(1)]).areas(inner);
+    let [legend, plot, axis] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Min(1),
+        Constraint::Length(1),
+    ])
+    .areas(inner);
     let (ymax, pmax) = (max_abs(&s.y), max_abs(&s.phi));
+    let masses: Vec<f64> = app.model().point_masses.iter().map(|p| p.x).collect();
     f.render_widget(
-        Paragraph::new(legend_text(ymax, pmax, theme)).style(theme.dim()),
+        Paragraph::new(legend_text(
+            ymax,
+            pmax,
+            !masses.is_empty(),
+            inner.width,
+            theme,
+        ))
+        .style(theme.dim()),
         legend,
     );
     draw_curves(f, plot, &s, ymax, pmax, theme);
+    x_axis(f, axis, &masses, theme);
 }
 
 fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
-/// Both maxima, their ratio, and the glyphs of the twist and the nodes.
-fn legend_text(ymax: f64, pmax: f64, theme: &Theme) -> String {
+/// Both maxima, their ratio, and the glyphs of the twist, the nodes and the point masses: the
+/// longest form that fits `width` (the ratio, the unit, the words go first).
+fn legend_text(ymax: f64, pmax: f64, masses: bool, width: u16, theme: &Theme) -> String {
     let ratio = if ymax > 0.0 {
-        format!(" {}/y {}", theme.phi(), eng(pmax / ymax))
+        format!("  {}/y {}", theme.phi(), eng(pmax / ymax))
     } else {
         String::new()
     };
-    format!(
-        "-y {}  {}{} {} rad{ratio}  {}{} nodes",
-        eng(ymax),
-        theme.twist_glyph(),
-        theme.phi(),
-        eng(pmax),
-        theme.node_glyph(),
-        theme.twist_node_glyph(),
-    )
+    let y = format!("-y {}", eng(ymax));
+    let phi = |unit: &str| format!("{}{} {}{unit}", theme.twist_glyph(), theme.phi(), eng(pmax));
+    let nodes = |word: &str| format!("{}{}{word}", theme.node_glyph(), theme.twist_node_glyph());
+    let mass = |word: &str| {
+        if masses {
+            format!("  {}{word}", theme.mass_glyph())
+        } else {
+            String::new()
+        }
+    };
+    let candidates = [
+        format!(
+            "{y}  {} rad{ratio}  {} nodes{}",
+            phi(""),
+            nodes(""),
+            mass(" mass")
+        ),
+        format!(
+            "{y}  {}{ratio}  {} nodes{}",
+            phi(""),
+            nodes(""),
+            mass(" mass")
+        ),
+        format!("{y}  {}  {} nodes{}", phi(""), nodes(""), mass(" mass")),
+        format!("{y}  {}  {}{}", phi(""), nodes(" node"), mass(" pm")),
+        format!("{y} {} {}{}", phi(""), nodes(""), mass("")),
+        format!("{y} {}", phi("")),
+    ];
+    let room = width as usize;
+    candidates
+        .iter()
+        .find(|c| c.chars().count() <= room)
+        .unwrap_or(&candidates[candidates.len() - 1])
+        .clone()
+}
+
+/// The axis of x/L under the plot: ticks at 0, 0.5 and 1 (and 0.25, 0.75 where there is
+/// room), and a marker at each point mass's station; a tick label that a marker would touch is
+/// left out (the ends last).
+fn x_axis(f: &mut Frame, axis: Rect, masses: &[f64], theme: &Theme) {
+    let w = axis.width;
+    if w < 3 {
+        return;
+    }
+    let col = |x: f64| (x.clamp(0.0, 1.0) * (w - 1) as f64).round() as u16;
+    let mut line: Vec<char> = vec![' '; w as usize];
+    let mut taken = vec![false; w as usize];
+    let glyph: char = theme.mass_glyph().chars().next().unwrap_or('^');
+    for &x in masses {
+        let c = col(x) as usize;
+        line[c] = glyph;
+        taken[c] = true;
+    }
+    let mut ticks: Vec<(f64, &str)> = vec![(0.0, "0"), (1.0, "1"), (0.5, "0.5")];
+    if w >= 30 {
+        ticks.extend([(0.25, "0.25"), (0.75, "0.75")]);
+    }
+    for (x, label) in ticks {
+        let n = label.len() as u16;
+        let c = col(x);
+        // Centred on its tick, inside the axis.
+        let start = c.saturating_sub(n / 2).min(w - n);
+        let (a, b) = (start as usize, (start + n) as usize);
+        let lo = a.saturating_sub(1);
+        let hi = (b + 1).min(w as usize);
+        if taken[lo..hi].iter().any(|&t| t) {
+            continue;
+        }
+        for (k, ch) in label.chars().enumerate() {
+            line[a + k] = ch;
+            taken[a + k] = true;
+        }
+    }
+    let text: String = line.into_iter().collect();
+    f.render_widget(Paragraph::new(text).style(theme.dim()), axis);
+    // The markers stand out of the dim labels.
+    for &x in masses {
+        f.buffer_mut().set_string(
+            axis.x + col(x),
+            axis.y,
+            theme.mass_glyph(),
+            Style::default(),
+        );
+    }
 }
 
 /// The zero line, y as a line and φ as dots (each scaled to its own maximum), and the nodes.
@@ -77,39 +179,64 @@ fn draw_curves(f: &mut Frame, plot: Rect, s: &Shape, ymax: f64, pmax: f64, theme
     let norm = |v: f64, max: f64| if max > 0.0 { v / max } else { 0.0 };
     let nodes = shapes::nodes(&s.x, &s.y);
     let twist_nodes = shapes::nodes(&s.x, &s.phi);
-    let canvas = Canvas::default()
-        .marker(theme.marker())
-        .x_bounds([0.0, 1.0])
-        .y_bounds([-1.1, 1.1])
-        .paint(|ctx| {
-            ctx.draw(&CLine::new(0.0, 0.0, 1.0, 0.0, theme.marker_color(false)));
-            ctx.layer();
-            for i in 1..s.x.len() {
-                ctx.draw(&CLine::new(
-                    s.x[i - 1],
-                    norm(s.y[i - 1], ymax),
-                    s.x[i],
-                    norm(s.y[i], ymax),
-                    theme.curve(),
-                ));
-            }
-            ctx.layer();
-            for i in (0..s.x.len()).step_by(4) {
-                ctx.print(
-                    s.x[i],
-                    norm(s.phi[i], pmax),
-                    ratatui::text::Span::styled(
-                        theme.twist_glyph(),
-                        ratatui::style::Style::default().fg(theme.second_curve()),
-                    ),
-                );
-            }
-            for &n in &twist_nodes {
-                ctx.print(n, 0.0, theme.twist_node_glyph());
-            }
-            for &n in &nodes {
-                ctx.print(n, 0.0, theme.node_glyph());
-            }
-        });
-    f.render_widget(canvas, plot);
+    f.render_widget(
+        canvas(
+            theme.marker_of(Element::Axis),
+            [0.0, 1.0],
+            [-1.1, 1.1],
+            |ctx: &mut Context| {
+                ctx.draw(&CLine::new(0.0, 0.0, 1.0, 0.0, theme.marker_color(false)));
+            },
+        ),
+        plot,
+    );
+    f.render_widget(
+        canvas(
+            theme.marker_of(Element::Curve),
+            [0.0, 1.0],
+            [-1.1, 1.1],
+            |ctx: &mut Context| {
+                for i in 1..s.x.len() {
+                    ctx.draw(&CLine::new(
+                        s.x[i - 1],
+                        norm(s.y[i - 1], ymax),
+                        s.x[i],
+                        norm(s.y[i], ymax),
+                        theme.curve(),
+                    ));
+                }
+                for i in (0..s.x.len()).step_by(4) {
+                    ctx.print(
+                        s.x[i],
+                        norm(s.phi[i], pmax),
+                        Span::styled(
+                            theme.twist_glyph(),
+                            Style::default().fg(theme.second_curve()),
+                        ),
+                    );
+                }
+                for &n in &twist_nodes {
+                    ctx.print(n, 0.0, theme.twist_node_glyph());
+                }
+                for &n in &nodes {
+                    ctx.print(n, 0.0, theme.node_glyph());
+                }
+            },
+        ),
+        plot,
+    );
+}
+
+/// A canvas over `x × y` drawn with `marker`.
+fn canvas<F: Fn(&mut Context)>(
+    marker: Marker,
+    x: [f64; 2],
+    y: [f64; 2],
+    paint: F,
+) -> Canvas<'static, F> {
+    Canvas::default()
+        .marker(marker)
+        .x_bounds(x)
+        .y_bounds(y)
+        .paint(paint)
 }

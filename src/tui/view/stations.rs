@@ -3,23 +3,79 @@
 //! logarithmic sensitivity `(p/f)(∂f/∂p)` of the selected mode's frequency to it, as a number and
 //! a signed bar (left of the axis: more of it lowers the frequency; right: raises it), drawn
 //! with glyphs so that it reads without colour and in ASCII.
+//!
+//! The units are under the names when the model's `units` label is a known system, and the
+//! selected rows (`V`) are marked in the cursor's column.
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Rect};
-use ratatui::widgets::{Cell, Row, Table, TableState};
+use ratatui::style::Modifier;
+use ratatui::widgets::{Cell, Paragraph, Row, Table, TableState};
 
 use super::Theme;
+use super::units::{System, spelled};
 use crate::model::StationField;
 use crate::sensitivity::Sensitivities;
 use crate::tui::app::fields::STATION_COLUMNS;
 use crate::tui::app::{App, Panel};
 use crate::tui::format::eng_fit;
 
-/// Width of the x/L column and of every property column.
+/// Width of the x/L column.
 const X_WIDTH: u16 = 6;
+/// Width of every property column, and the narrower one of terminals below the wide layout.
 const VALUE_WIDTH: u16 = 9;
-/// Width of the panel: x/L, then each property column after a one-space gap, and two borders.
-pub const WIDTH: u16 = X_WIDTH + (STATION_COLUMNS.len() as u16 - 1) * (1 + VALUE_WIDTH) + 2;
+const NARROW_VALUE_WIDTH: u16 = 8;
+
+/// Width of the panel with property columns `value_w` wide: x/L, then each property column
+/// after a one-space gap, and two borders.
+const fn width_with(value_w: u16) -> u16 {
+    X_WIDTH + (STATION_COLUMNS.len() as u16 - 1) * (1 + value_w) + 2
+}
+
+/// Width of the panel (58).
+pub const WIDTH: u16 = width_with(VALUE_WIDTH);
+/// Width of the narrow panel (53), which leaves an 80-column terminal 27 for the Modes list.
+pub const NARROW_WIDTH: u16 = width_with(NARROW_VALUE_WIDTH);
+
+/// Header lines: the names, and the units when the model's system is known.
+pub fn header_lines(app: &App) -> u16 {
+    if System::of(&app.model().units).is_some() {
+        2
+    } else {
+        1
+    }
+}
+
+/// The x at which each column ends (exclusive), from the left of the inner area.
+fn column_ends(value_w: u16) -> Vec<u16> {
+    let mut ends = vec![X_WIDTH];
+    for _ in 1..STATION_COLUMNS.len() {
+        let last = *ends.last().unwrap_or(&0);
+        ends.push(last + 1 + value_w);
+    }
+    ends
+}
+
+/// A header line: each text right-aligned to its column's end; a text longer than its column
+/// reaches into the gap and the columns to its left while they are blank.
+fn header_line(texts: &[String], value_w: u16) -> String {
+    let ends = column_ends(value_w);
+    let total = *ends.last().unwrap_or(&0) as usize;
+    let mut line = vec![' '; total];
+    let mut used_until = 0usize;
+    for (t, &end) in texts.iter().zip(&ends) {
+        let chars: Vec<char> = t.chars().collect();
+        let end = end as usize;
+        let start = end.saturating_sub(chars.len()).max(used_until);
+        for (k, c) in chars.iter().take(end - start).enumerate() {
+            line[start + k] = *c;
+        }
+        if !chars.is_empty() {
+            used_until = end + 1;
+        }
+    }
+    line.into_iter().collect()
+}
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     if app.show_sensitivity() {
@@ -27,20 +83,62 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     }
     let focused = app.focus() == Panel::Stations;
     let stations = &app.model().stations;
-    let block = theme.block(format!("Stations ({})", stations.len()), focused);
-    let header = Row::new(STATION_COLUMNS.iter().map(|&q| {
-        Cell::from(if q == StationField::X {
-            "   x/L".to_string()
-        } else {
-            format!("{:>9}", q.name())
+    let selection = app.selection().filter(|_| focused);
+    let title = match selection {
+        Some((a, b)) => format!("Stations ({}): rows {a}-{b} selected", stations.len()),
+        None => format!("Stations ({})", stations.len()),
+    };
+    let block = theme.block(title, focused);
+    let inner = block.inner(area);
+    f.render_widget(block, area);
+    let value_w = if area.width >= WIDTH {
+        VALUE_WIDTH
+    } else {
+        NARROW_VALUE_WIDTH
+    };
+    let names: Vec<String> = STATION_COLUMNS
+        .iter()
+        .map(|&q| {
+            if q == StationField::X {
+                "x/L".to_string()
+            } else {
+                q.name().to_string()
+            }
         })
-    }))
-    .style(theme.header());
+        .collect();
+    let head_n = header_lines(app).min(inner.height);
+    let mut lines = vec![header_line(&names, value_w)];
+    if let Some(sys) = System::of(&app.model().units) {
+        let units: Vec<String> = STATION_COLUMNS
+            .iter()
+            .map(|&q| {
+                sys.station(q)
+                    .map(|u| spelled(u, theme.ascii()))
+                    .unwrap_or_default()
+            })
+            .collect();
+        lines.push(header_line(&units, value_w));
+    }
+    lines.truncate(head_n as usize);
+    f.render_widget(
+        Paragraph::new(lines.join("\n")).style(theme.header()),
+        Rect::new(inner.x, inner.y, inner.width, head_n),
+    );
+    let body = Rect::new(
+        inner.x,
+        inner.y + head_n,
+        inner.width,
+        inner.height - head_n,
+    );
+    if body.height == 0 {
+        return;
+    }
     // Only the rows that fit are formatted (a model may have 100,000 stations): the window
     // that ratatui would scroll to, with the cursor row at its bottom once it is past the first
     // screenful.
-    let visible = (area.height.saturating_sub(3) as usize).max(1);
+    let visible = (body.height as usize).max(1);
     let first = (app.row() + 1).saturating_sub(visible);
+    let in_selection = |r: usize| selection.is_some_and(|(a, b)| (a..=b).contains(&r));
     let rows = stations
         .iter()
         .enumerate()
@@ -48,15 +146,22 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         .take(visible)
         .map(|(r, s)| {
             Row::new(STATION_COLUMNS.iter().enumerate().map(|(c, &q)| {
+                let w = if q == StationField::X {
+                    X_WIDTH
+                } else {
+                    value_w
+                } as usize;
                 let cell = Cell::from(match s.get(q) {
                     Some(v) if q == StationField::X => format!("{v:>6.4}"),
-                    Some(v) => format!("{:>9}", eng_fit(v, 9)),
-                    None => format!("{:>9}", ""),
+                    Some(v) => format!("{:>w$}", eng_fit(v, w)),
+                    None => format!("{:>w$}", ""),
                 });
-                if focused && r == app.row() && c == app.col() {
-                    cell.style(theme.cursor())
-                } else {
-                    cell
+                let cursor = focused && r == app.row() && c == app.col();
+                let marked = in_selection(r) && (c == app.col() || q == StationField::X);
+                match (cursor, marked) {
+                    (true, true) => cell.style(theme.cursor().add_modifier(Modifier::UNDERLINED)),
+                    (true, false) | (false, true) => cell.style(theme.cursor()),
+                    _ => cell,
                 }
             }))
         });
@@ -64,15 +169,12 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         Constraint::Length(if q == StationField::X {
             X_WIDTH
         } else {
-            VALUE_WIDTH
+            value_w
         })
     });
-    let table = Table::new(rows, widths)
-        .header(header)
-        .block(block)
-        .column_spacing(1);
+    let table = Table::new(rows, widths).column_spacing(1);
     let mut state = TableState::default().with_selected(Some(app.row() - first));
-    f.render_stateful_widget(table, area, &mut state);
+    f.render_stateful_widget(table, body, &mut state);
 }
 
 /// The sensitivity of station `i` to the quantity `q` (None for x, which is not a mass or a

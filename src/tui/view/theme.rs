@@ -18,6 +18,19 @@ const ASCII_BORDER: border::Set = border::Set {
     horizontal_bottom: "-",
 };
 
+/// What a chart draws, each with its own glyph in ASCII mode ([`Theme::marker_of`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Element {
+    /// A curve (the determinant, the bending deflection).
+    Curve,
+    /// The zero line.
+    Axis,
+    /// A vertical marker (a zero of the determinant).
+    Marker,
+    /// The selected mode's marker.
+    Selected,
+}
+
 #[derive(Debug, Clone, Copy)]
 pub struct Theme {
     color: bool,
@@ -104,13 +117,48 @@ impl Theme {
         }
     }
 
-    /// The canvas marker: Braille dots, or `*` in ASCII mode.
+    /// Drawing with ASCII only (`--ascii`).
+    pub fn ascii(&self) -> bool {
+        self.ascii
+    }
+
+    /// A bordered panel whose title is the first of `titles` (longest first) that fits a
+    /// panel `width` wide, so a title shortens rather than being cut.
+    pub fn block_fit<'a>(&self, titles: &[String], width: u16, focused: bool) -> Block<'a> {
+        // Two corners, a space each side, and the focus marks.
+        let room = width.saturating_sub(if focused { 6 } else { 4 }) as usize;
+        let title = titles
+            .iter()
+            .find(|t| t.chars().count() <= room)
+            .or(titles.last())
+            .cloned()
+            .unwrap_or_default();
+        self.block(title, focused)
+    }
+
+    /// The canvas marker of a curve (the flutter panel's charts draw their lines themselves).
     pub fn marker(&self) -> Marker {
-        if self.ascii {
-            Marker::Custom('*')
-        } else {
-            Marker::Braille
+        self.marker_of(Element::Curve)
+    }
+
+    /// The canvas marker of a chart element: Braille dots for all of them, or in ASCII mode a
+    /// character of its own: `*` for a curve, `-` for the zero line, `:` for a zero marker and
+    /// `|` for the selected one.
+    pub fn marker_of(&self, e: Element) -> Marker {
+        if !self.ascii {
+            return Marker::Braille;
         }
+        Marker::Custom(match e {
+            Element::Curve => '*',
+            Element::Axis => '-',
+            Element::Marker => ':',
+            Element::Selected => '|',
+        })
+    }
+
+    /// Glyph for a point mass's station on the shape chart's axis of ξ.
+    pub fn mass_glyph(&self) -> &'static str {
+        if self.ascii { "^" } else { "▲" }
     }
 
     /// Glyph for samples of the second curve of the mode shape chart.

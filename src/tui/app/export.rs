@@ -1,0 +1,254 @@
+//! Export (`x`): the Modes table and the selected mode's shape as files, beside the model.
+//!
+//! Three files, named after the model file (`transport_wing.yaml` → `transport_wing`; the
+//! embedded example and standard input: in the current directory, `naca_tn1747_swept` and
+//! `stdin`):
+//!
+//! - `NAME.modes.csv`: one row per mode, the columns of [`COLUMNS`];
+//! - `NAME.modeN.csv`: the shape of the selected mode N, `xi,y,phi` at 101 equally spaced
+//!   stations (ξ = 0, 0.01, …, 1; y in the model's length unit, φ in radians, the mode
+//!   mass-normalized, `qᵀ M q = 1`, as `solve --shapes` gives it);
+//! - `NAME.modes.json`: the model, units and analysis, the same rows as `modes`, and the
+//!   shape as `shape: {mode, frequency_hz, xi, y, phi}`.
+//!
+//! A name that exists is never overwritten: the whole set moves to `NAME-2.…`, `NAME-3.…`
+//! (the first number for which none of the three exists). This module only builds the
+//! contents and the names; the disk side (`tui::session`) writes them, each atomically.
+//!
+//! The columns of a row come from [`Row::of`]: the tracking columns (`baseline_n`,
+//! `baseline_frequency_hz`, `delta_pct`, `mac`) and `error_estimate` each have one line there.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde_json::{Value as Json, json};
+
+use super::state::App;
+use crate::model::EMBEDDED_NAME;
+use crate::solver::Mode;
+
+/// Stations of the exported shape.
+pub const SHAPE_POINTS: usize = 101;
+
+/// The columns of the modes table, in order (CSV header and JSON keys).
+pub const COLUMNS: [&str; 11] = [
+    "n",
+    "frequency_hz",
+    "omega_rad_s",
+    "rigid",
+    "content",
+    "bending_fraction",
+    "error_estimate",
+    "baseline_n",
+    "baseline_frequency_hz",
+    "delta_pct",
+    "mac",
+];
+
+/// One exported file: its name after the model's (`modes.csv`: `NAME.modes.csv`) and text.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ExportFile {
+    pub suffix: String,
+    pub text: String,
+}
+
+/// What an export writes, and where.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Export {
+    /// The folder: the model's, or the current one.
+    pub dir: PathBuf,
+    /// The model file's name without its extension.
+    pub stem: String,
+    pub files: Vec<ExportFile>,
+}
+
+impl Export {
+    /// The paths of the set numbered `k` (1: `NAME.…`, k > 1: `NAME-k.…`).
+    pub fn paths(&self, k: usize) -> Vec<PathBuf> {
+        let stem = if k <= 1 {
+            self.stem.clone()
+        } else {
+            format!("{}-{k}", self.stem)
+        };
+        self.files
+            .iter()
+            .map(|f| self.dir.join(format!("{stem}.{}", f.suffix)))
+            .collect()
+    }
+
+    /// The first set of paths none of which exists (by `exists`).
+    pub fn free_paths(&self, exists: impl Fn(&Path) -> bool) -> Vec<PathBuf> {
+        (1..)
+            .map(|k| self.paths(k))
+            .find(|ps| !ps.iter().any(|p| exists(p)))
+            .unwrap_or_default()
+    }
+}
+
+/// One row of the modes table.
+#[derive(Debug, Clone, PartialEq)]
+struct Row {
+    n: usize,
+    hz: f64,
+    omega: f64,
+    rigid: bool,
+    content: &'static str,
+    bending_fraction: f64,
+    /// Estimated relative error of the frequency (issue 8's estimates, once in the app).
+    error_estimate: Option<f64>,
+    /// The baseline mode this one is compared with, its frequency, the change in percent,
+    /// and the MAC of the match (mode tracking: until it is in the app, the baseline mode of
+    /// the same number, as the Δ% column compares, and no MAC).
+    baseline_n: Option<usize>,
+    baseline_hz: Option<f64>,
+    delta_pct: Option<f64>,
+    mac: Option<f64>,
+}
+
+impl Row {
+    fn of(app: &App, i: usize, m: &Mode) -> Row {
+        let baseline_hz = app.baseline().and_then(|b| b.get(i).copied());
+        let delta_pct = match baseline_hz {
+            Some(b) if b > 0.0 && !m.rigid => Some(100.0 * (m.hz() - b) / b),
+            _ => None,
+        };
+        Row {
+            n: m.n,
+            hz: m.hz(),
+            omega: m.omega,
+            rigid: m.rigid,
+            content: if m.rigid { "rigid" } else { m.content() },
+            bending_fraction: m.bending_fraction,
+            error_estimate: None,
+            baseline_n: baseline_hz.map(|_| m.n),
+            baseline_hz,
+            delta_pct,
+            mac: None,
+        }
+    }
+
+    fn json(&self) -> Json {
+        json!({
+            "n": self.n,
+            "frequency_hz": self.hz,
+            "omega_rad_s": self.omega,
+            "rigid": self.rigid,
+            "content": self.content,
+            "bending_fraction": self.bending_fraction,
+            "error_estimate": self.error_estimate,
+            "baseline_n": self.baseline_n,
+            "baseline_frequency_hz": self.baseline_hz,
+            "delta_pct": self.delta_pct,
+            "mac": self.mac,
+        })
+    }
+
+    fn csv(&self) -> String {
+        let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
+        [
+            self.n.to_string(),
+            self.hz.to_string(),
+            self.omega.to_string(),
+            self.rigid.to_string(),
+            self.content.to_string(),
+            self.bending_fraction.to_string(),
+            opt(self.error_estimate),
+            self.baseline_n.map(|n| n.to_string()).unwrap_or_default(),
+            opt(self.baseline_hz),
+            opt(self.delta_pct),
+            opt(self.mac),
+        ]
+        .join(",")
+    }
+}
+
+/// The folder and file stem of an export: beside the model file, or in the current folder.
+fn place(app: &App) -> (PathBuf, String) {
+    match app.path() {
+        Some(p) => {
+            let dir = match p.parent() {
+                Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+                _ => PathBuf::from("."),
+            };
+            let stem = p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "wing".into());
+            (dir, stem)
+        }
+        None => {
+            let stem = if app.name() == EMBEDDED_NAME {
+                "naca_tn1747_swept"
+            } else {
+                "stdin"
+            };
+            (PathBuf::from("."), stem.to_string())
+        }
+    }
+}
+
+/// The export of the app's current solution: `None` when there is no solution.
+pub fn export(app: &App) -> Option<Export> {
+    let sol = app.solution()?;
+    let i = app.selected().min(sol.modes().len().checked_sub(1)?);
+    let mode = &sol.modes()[i];
+    let rows: Vec<Row> = sol
+        .modes()
+        .iter()
+        .enumerate()
+        .map(|(k, m)| Row::of(app, k, m))
+        .collect();
+    let shape = sol.shape(i, SHAPE_POINTS);
+    let (dir, stem) = place(app);
+
+    let mut table = COLUMNS.join(",");
+    table.push('\n');
+    for r in &rows {
+        table.push_str(&r.csv());
+        table.push('\n');
+    }
+    let mut shape_csv = String::from("xi,y,phi\n");
+    for k in 0..shape.x.len() {
+        let _ = writeln!(shape_csv, "{},{},{}", shape.x[k], shape.y[k], shape.phi[k]);
+    }
+    let a = app.analysis();
+    let model = app.model();
+    let doc = json!({
+        "model": model.name,
+        "units": model.units,
+        "case": a.case.as_str(),
+        "coupling": a.coupling.as_str(),
+        "bending_modes": a.bending_modes,
+        "torsion_modes": a.torsion_modes,
+        "baseline": app.baseline().is_some(),
+        "modes": rows.iter().map(Row::json).collect::<Vec<_>>(),
+        "shape": {
+            "mode": mode.n,
+            "frequency_hz": mode.hz(),
+            "normalization": "mass-normalized: q^T M q = 1",
+            "xi": shape.x,
+            "y": shape.y,
+            "phi": shape.phi,
+        },
+    });
+    let mut json_text = serde_json::to_string_pretty(&doc).unwrap_or_default();
+    json_text.push('\n');
+    Some(Export {
+        dir,
+        stem,
+        files: vec![
+            ExportFile {
+                suffix: "modes.csv".into(),
+                text: table,
+            },
+            ExportFile {
+                suffix: "modes.json".into(),
+                text: json_text,
+            },
+            ExportFile {
+                suffix: format!("mode{}.csv", mode.n),
+                text: shape_csv,
+            },
+        ],
+    })
+}

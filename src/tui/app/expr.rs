@@ -1,0 +1,161 @@
+//! What the edit prompt accepts: a number, which is the new value (signed or not: `-70`
+//! sets −70), or one of four changes relative to the current value, `*x`, `/x`, `+x%` and
+//! `-x%`. Anything else is refused with a one-line reason; nothing is evaluated beyond that
+//! (`3.5e9*1.1` is refused, so a typo can never be read as arithmetic).
+
+use std::fmt;
+
+/// A parsed edit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EditExpr {
+    /// The new value.
+    Set(f64),
+    /// `*x`: the value times x.
+    Times(f64),
+    /// `/x`: the value divided by x.
+    Divide(f64),
+    /// `+x%` or `-x%`: the value times (1 + p/100), p signed.
+    Percent(f64),
+}
+
+impl EditExpr {
+    /// Whether the result depends on the current value.
+    pub fn is_relative(self) -> bool {
+        !matches!(self, EditExpr::Set(_))
+    }
+
+    /// The new value for the current value `v`: `*1.1` gives exactly `v * 1.1` in f64, `/4`
+    /// exactly `v / 4`, `+10%` gives `v * (1 + 10/100)` (which is `v * 1.1`).
+    pub fn apply(self, v: f64) -> f64 {
+        match self {
+            EditExpr::Set(x) => x,
+            EditExpr::Times(x) => v * x,
+            EditExpr::Divide(x) => v / x,
+            EditExpr::Percent(p) => v * (1.0 + p / 100.0),
+        }
+    }
+}
+
+impl fmt::Display for EditExpr {
+    /// As typed, in the shortest form: `*1.1`, `/2`, `+10%`, `-5%`, `8e9`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use crate::model::num;
+        match *self {
+            EditExpr::Set(x) => f.write_str(&num(x)),
+            EditExpr::Times(x) => write!(f, "*{}", num(x)),
+            EditExpr::Divide(x) => write!(f, "/{}", num(x)),
+            EditExpr::Percent(p) if p < 0.0 => write!(f, "-{}%", num(-p)),
+            EditExpr::Percent(p) => write!(f, "+{}%", num(p)),
+        }
+    }
+}
+
+/// How to write an edit, for refusals and the prompt.
+pub const SYNTAX: &str = "a number sets the value; *x, /x, +x% and -x% change it";
+
+/// A plain decimal number: digits with an optional sign, point and exponent (what `f64`'s
+/// parser takes, less `inf`, `NaN` and the like).
+fn number(t: &str) -> Option<f64> {
+    let t = t.trim();
+    let body = t.strip_prefix(['+', '-']).unwrap_or(t);
+    let starts_ok = body.starts_with(|c: char| c.is_ascii_digit() || c == '.');
+    let chars_ok = body
+        .chars()
+        .all(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-'));
+    if !starts_ok || !chars_ok {
+        return None;
+    }
+    t.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// Parse what was typed (surrounding blanks ignored).
+pub fn parse(text: &str) -> Result<EditExpr, String> {
+    let t = text.trim();
+    if t.is_empty() {
+        return Err(format!("nothing typed ({SYNTAX})"));
+    }
+    let not_a_number = || format!("'{t}' is not a number ({SYNTAX})");
+    if let Some(rest) = t.strip_prefix('*') {
+        let x = number(rest).ok_or_else(not_a_number)?;
+        return Ok(EditExpr::Times(x));
+    }
+    if let Some(rest) = t.strip_prefix('/') {
+        let x = number(rest).ok_or_else(not_a_number)?;
+        if x == 0.0 {
+            return Err(format!("'{t}' divides by zero"));
+        }
+        return Ok(EditExpr::Divide(x));
+    }
+    if let Some(rest) = t.strip_suffix('%') {
+        let sign = match rest.chars().next() {
+            Some('+') => 1.0,
+            Some('-') => -1.0,
+            _ => {
+                return Err(format!(
+                    "'{t}': a percentage needs its sign, +x% or -x% (a plain number sets the value)"
+                ));
+            }
+        };
+        let p = number(&rest[1..]).ok_or_else(not_a_number)?;
+        if rest[1..].trim_start().starts_with(['+', '-']) {
+            return Err(not_a_number());
+        }
+        return Ok(EditExpr::Percent(sign * p));
+    }
+    number(t).map(EditExpr::Set).ok_or_else(not_a_number)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plain_numbers_are_absolute() {
+        assert_eq!(parse("9"), Ok(EditExpr::Set(9.0)));
+        assert_eq!(parse(" -70 "), Ok(EditExpr::Set(-70.0)));
+        assert_eq!(parse("+5"), Ok(EditExpr::Set(5.0)));
+        assert_eq!(parse("1.2e10"), Ok(EditExpr::Set(1.2e10)));
+        assert_eq!(parse(".5"), Ok(EditExpr::Set(0.5)));
+        assert_eq!(parse("-1e-3"), Ok(EditExpr::Set(-1e-3)));
+    }
+
+    #[test]
+    fn four_relative_forms() {
+        let v = 3.569e9;
+        assert_eq!(parse("*1.1").unwrap().apply(v), v * 1.1);
+        assert_eq!(parse("/4").unwrap().apply(v), v / 4.0);
+        assert_eq!(parse("+10%").unwrap().apply(v), v * 1.1);
+        assert_eq!(parse("-10%").unwrap().apply(v), v * 0.9);
+        assert_eq!(parse("* 2").unwrap().apply(v), 2.0 * v);
+        assert!(parse("-10%").unwrap().is_relative());
+        assert!(!parse("-10").unwrap().is_relative());
+        assert_eq!(parse("+2.5%").unwrap().to_string(), "+2.5%");
+        assert_eq!(parse("-5%").unwrap().to_string(), "-5%");
+    }
+
+    #[test]
+    fn everything_else_is_refused_with_a_reason() {
+        for t in [
+            "",
+            "abc",
+            "3.569e9*1.1",
+            "8e99x",
+            "NaN",
+            "inf",
+            "*",
+            "*x",
+            "10%",
+            "+-5%",
+            "1,5",
+            "--3",
+            "*inf",
+            "e5",
+        ] {
+            let e = parse(t).unwrap_err();
+            assert!(!e.contains('\n'), "{t}: {e}");
+        }
+        assert!(parse("/0").unwrap_err().contains("divides by zero"));
+        assert!(parse("10%").unwrap_err().contains("+x%"));
+        assert!(parse("abc").unwrap_err().contains("*x"));
+    }
+}
