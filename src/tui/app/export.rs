@@ -15,8 +15,12 @@
 //! (the first number for which none of the three exists). This module only builds the
 //! contents and the names; the disk side (`tui::session`) writes them, each atomically.
 //!
-//! The columns of a row come from [`Row::of`]: the tracking columns (`baseline_n`,
-//! `baseline_frequency_hz`, `delta_pct`, `mac`) and `error_estimate` each have one line there.
+//! The columns of a row come from [`Row::of`]. `error_estimate` is the estimate of the solution
+//! exported, empty while it is computed (the JSON's `error_estimates` says `current`,
+//! `pending` or why there are none). The baseline columns (`baseline_n`,
+//! `baseline_frequency_hz`, `delta_pct`, `mac`) come from one function, [`baseline_match`]:
+//! today the baseline mode of the same number and no MAC, as the Modes panel compares; with
+//! mode tracking (issue 10a) its body becomes the tracked match.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -85,6 +89,41 @@ impl Export {
     }
 }
 
+/// How a mode compares with the baseline: the baseline mode it is matched with, that mode's
+/// frequency, the change in percent and the MAC of the match.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BaselineMatch {
+    pub baseline_n: Option<usize>,
+    pub baseline_hz: Option<f64>,
+    pub delta_pct: Option<f64>,
+    pub mac: Option<f64>,
+}
+
+/// The baseline match of mode `i` as the Modes panel shows it today: the baseline mode of the
+/// same number (Δ% by number, no MAC). Mode tracking (issue 10a, `App::tracking()`) replaces
+/// this body with its own match, one line: `app.tracking().map(|t| t.export_row(i))…`.
+fn baseline_match(app: &App, i: usize, m: &Mode) -> BaselineMatch {
+    let Some(b) = app.baseline().and_then(|b| b.get(i).copied()) else {
+        return BaselineMatch::default();
+    };
+    BaselineMatch {
+        baseline_n: Some(m.n),
+        baseline_hz: Some(b),
+        delta_pct: (b > 0.0 && !m.rigid).then(|| 100.0 * (m.hz() - b) / b),
+        mac: None,
+    }
+}
+
+/// Whether the error estimates belong to the solution exported: `current`, `pending` (being
+/// computed; the columns are empty) or the reason there are none.
+fn estimates_state(app: &App) -> String {
+    match app.estimates() {
+        Some((Ok(_), true)) => "current".into(),
+        Some((Err(why), true)) => why.clone(),
+        Some((_, false)) | None => "pending".into(),
+    }
+}
+
 /// One row of the modes table.
 #[derive(Debug, Clone, PartialEq)]
 struct Row {
@@ -94,22 +133,19 @@ struct Row {
     rigid: bool,
     content: &'static str,
     bending_fraction: f64,
-    /// Estimated relative error of the frequency (issue 8's estimates, once in the app).
+    /// Estimated relative error of the frequency against the finite-element reference (only
+    /// the estimates of the solution exported: none while they are computed).
     error_estimate: Option<f64>,
-    /// The baseline mode this one is compared with, its frequency, the change in percent,
-    /// and the MAC of the match (mode tracking: until it is in the app, the baseline mode of
-    /// the same number, as the Δ% column compares, and no MAC).
-    baseline_n: Option<usize>,
-    baseline_hz: Option<f64>,
-    delta_pct: Option<f64>,
-    mac: Option<f64>,
+    /// The baseline comparison ([`baseline_match`]).
+    baseline: BaselineMatch,
 }
 
 impl Row {
     fn of(app: &App, i: usize, m: &Mode) -> Row {
-        let baseline_hz = app.baseline().and_then(|b| b.get(i).copied());
-        let delta_pct = match baseline_hz {
-            Some(b) if b > 0.0 && !m.rigid => Some(100.0 * (m.hz() - b) / b),
+        let error_estimate = match app.estimates() {
+            Some((Ok(e), true)) if !m.rigid => {
+                e.modes.get(i).copied().flatten().and_then(|e| e.error)
+            }
             _ => None,
         };
         Row {
@@ -119,11 +155,8 @@ impl Row {
             rigid: m.rigid,
             content: if m.rigid { "rigid" } else { m.content() },
             bending_fraction: m.bending_fraction,
-            error_estimate: None,
-            baseline_n: baseline_hz.map(|_| m.n),
-            baseline_hz,
-            delta_pct,
-            mac: None,
+            error_estimate,
+            baseline: baseline_match(app, i, m),
         }
     }
 
@@ -136,10 +169,10 @@ impl Row {
             "content": self.content,
             "bending_fraction": self.bending_fraction,
             "error_estimate": self.error_estimate,
-            "baseline_n": self.baseline_n,
-            "baseline_frequency_hz": self.baseline_hz,
-            "delta_pct": self.delta_pct,
-            "mac": self.mac,
+            "baseline_n": self.baseline.baseline_n,
+            "baseline_frequency_hz": self.baseline.baseline_hz,
+            "delta_pct": self.baseline.delta_pct,
+            "mac": self.baseline.mac,
         })
     }
 
@@ -153,10 +186,13 @@ impl Row {
             self.content.to_string(),
             self.bending_fraction.to_string(),
             opt(self.error_estimate),
-            self.baseline_n.map(|n| n.to_string()).unwrap_or_default(),
-            opt(self.baseline_hz),
-            opt(self.delta_pct),
-            opt(self.mac),
+            self.baseline
+                .baseline_n
+                .map(|n| n.to_string())
+                .unwrap_or_default(),
+            opt(self.baseline.baseline_hz),
+            opt(self.baseline.delta_pct),
+            opt(self.baseline.mac),
         ]
         .join(",")
     }
@@ -220,7 +256,9 @@ pub fn export(app: &App) -> Option<Export> {
         "coupling": a.coupling.as_str(),
         "bending_modes": a.bending_modes,
         "torsion_modes": a.torsion_modes,
+        "basis": a.basis.as_str(),
         "baseline": app.baseline().is_some(),
+        "error_estimates": estimates_state(app),
         "modes": rows.iter().map(Row::json).collect::<Vec<_>>(),
         "shape": {
             "mode": mode.n,

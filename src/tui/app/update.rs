@@ -25,6 +25,10 @@ pub fn handle_key(app: &mut App, key: Key) -> Effect {
     }
 }
 
+/// How long an export waits at most for the error estimates of the solution on screen
+/// (without them it is written with the column empty and `error_estimates: pending`).
+pub const EXPORT_WAIT: std::time::Duration = std::time::Duration::from_secs(3);
+
 /// Apply one action. Pure apart from the returned effect. The status message is about the
 /// last action: every action clears it first (and may set its own).
 pub fn update(app: &mut App, action: Action) -> Effect {
@@ -59,10 +63,15 @@ fn act(app: &mut App, action: Action) -> Effect {
         },
         Action::Visual => visual(app),
         Action::Split => split_station(app),
-        Action::Export => match super::export::export(app) {
-            Some(e) => return Effect::Export(e),
-            None => app.error("nothing to export: the model has no solution yet"),
-        },
+        Action::Export => {
+            // The error estimates of what is on screen are part of the export: give the
+            // background worker (about 30 ms) the time to finish them.
+            app.wait_background(EXPORT_WAIT);
+            match super::export::export(app) {
+                Some(e) => return Effect::Export(e),
+                None => app.error("nothing to export: the model has no solution yet"),
+            }
+        }
         Action::Scroll(d) => {
             if let InputMode::Help { scroll } = &mut app.mode {
                 let last = crate::tui::keymap::help_lines().len().saturating_sub(1) as i32;
