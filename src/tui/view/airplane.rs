@@ -25,8 +25,8 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let n_pm = model.point_masses.len();
     let title = match n_pm {
         0 => "Airplane".to_string(),
-        1 => "Airplane, 1 point mass".to_string(),
-        n => format!("Airplane, {n} point masses"),
+        1 => "Airplane (1 mass)".to_string(),
+        n => format!("Airplane ({n} masses)"),
     };
     let block = theme.block(title, focused);
     let inner = block.inner(area);
@@ -68,15 +68,26 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     if focused && (fields.len() as u16) < inner.height {
         let y = inner.y + fields.len() as u16;
         let key = |a| keymap::key_for(Mode::Normal, a).unwrap_or_default();
-        let text = if n_pm == 0 {
-            format!("{} adds a point mass", key(Action::Insert))
+        let (add, del) = (key(Action::Insert), key(Action::Delete));
+        let choices = if n_pm == 0 {
+            vec![
+                format!("{add} adds a point mass"),
+                format!("{add} adds a mass"),
+            ]
         } else {
-            format!(
-                "{} adds a point mass, {} deletes",
-                key(Action::Insert),
-                key(Action::Delete)
-            )
+            vec![
+                format!("{add} adds a point mass, {del} deletes"),
+                format!("{add} adds a mass, {del} deletes"),
+                format!("{add} add / {del} delete mass"),
+                format!("{add} add, {del} delete"),
+            ]
         };
+        let w = inner.width as usize;
+        let text = choices
+            .iter()
+            .find(|t| t.chars().count() <= w)
+            .unwrap_or(&choices[choices.len() - 1])
+            .clone();
         f.render_widget(
             Paragraph::new(text).style(theme.dim()),
             Rect::new(inner.x, y, inner.width, 1),
