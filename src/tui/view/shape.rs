@@ -88,7 +88,7 @@ fn legend_text(ymax: f64, pmax: f64, masses: bool, width: u16, theme: &Theme) ->
     } else {
         String::new()
     };
-    let y = format!("-y {}", eng(ymax));
+    let y = format!("{}y {}", theme.curve_glyph(), eng(ymax));
     let phi = |unit: &str| format!("{}{} {}{unit}", theme.twist_glyph(), theme.phi(), eng(pmax));
     let nodes = |word: &str| format!("{}{}{word}", theme.node_glyph(), theme.twist_node_glyph());
     let mass = |word: &str| {

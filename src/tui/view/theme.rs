@@ -156,6 +156,12 @@ impl Theme {
         })
     }
 
+    /// Glyph for a curve drawn as a line, in a legend: `-` (Braille lines), `*` with `--ascii`
+    /// (what [`Theme::marker_of`] draws curves with).
+    pub fn curve_glyph(&self) -> &'static str {
+        if self.ascii { "*" } else { "-" }
+    }
+
     /// Glyph for a point mass's station on the shape chart's axis of ξ.
     pub fn mass_glyph(&self) -> &'static str {
         if self.ascii { "^" } else { "▲" }
