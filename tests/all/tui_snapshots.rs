@@ -257,3 +257,81 @@ fn the_flutter_panel_draws_at_every_size_and_in_every_case() {
     let t = text(&goland_with("f<Tab>jjjjjjjj<Enter><C-u>0<Enter>"), 120, 40);
     assert!(t.contains("no flutter below 300.0 m/s"), "density 0:\n{t}");
 }
+
+/// The transport wing (in-lb-s, an engine as a point mass) after `keys`.
+fn transport_with(keys_: &str) -> App {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/transport_wing.yaml");
+    let mut a = App::new(
+        Model::load(std::path::Path::new(path)).unwrap(),
+        None,
+        "transport_wing.yaml".into(),
+    );
+    a.set_color(false);
+    replay(&mut a, &input::parse(keys_).unwrap());
+    a
+}
+
+/// The text without its blanks and line breaks (a word longer than a line is wrapped inside).
+fn squeezed(t: &str) -> String {
+    t.split_whitespace().collect()
+}
+
+#[test]
+fn units_and_point_masses_120x40() {
+    // The Airplane panel focused: the engine's rows, units in the headers, the mass marker.
+    let t = text(&transport_with("<Tab>"), 120, 40);
+    for want in [
+        "lb·s²/in²",
+        "lb·in²",
+        "engine mass",
+        "Airplane (1 mass)",
+        "▲",
+        "T 72%",
+    ] {
+        assert!(t.contains(want), "{want}:\n{t}");
+    }
+    insta::assert_snapshot!("transport_units_masses_120x40", t);
+}
+
+#[test]
+fn transport_wing_80x24_keeps_the_content_column() {
+    let t = text(&transport_with(""), 80, 24);
+    assert!(t.contains("B100%") && t.contains("T 72%"), "{t}");
+    assert!(t.contains("q quit") && t.contains("? help"), "{t}");
+    insta::assert_snapshot!("transport_80x24", t);
+}
+
+#[test]
+fn transport_wing_ascii_80x24() {
+    let mut a = transport_with("");
+    a.set_ascii(true);
+    let t = text(&a, 80, 24);
+    assert!(t.is_ascii(), "non-ASCII glyph in --ascii frame");
+    // Curve, zero line and markers each have their own character.
+    assert!(
+        t.contains("*y ") && t.contains('^') && t.contains("---"),
+        "{t}"
+    );
+    insta::assert_snapshot!("transport_ascii_80x24", t);
+}
+
+#[test]
+fn a_long_message_wraps_and_is_never_cut() {
+    // A save-as to a long name: render says it did not save, naming the file, in more than
+    // 120 columns.
+    let name = format!(
+        "{}/wing_with_a_stiffer_tip.yaml",
+        "what-if/gj-plus-10-percent".repeat(4)
+    );
+    for (w, h) in [(80, 24), (120, 40)] {
+        let a = transport_with(&format!("w{name}<Enter>"));
+        let msg = a.message().unwrap().text.clone();
+        assert!(msg.chars().count() > 130 && msg.contains(&name), "{msg}");
+        let t = text(&a, w, h);
+        assert!(
+            squeezed(&t).contains(&squeezed(&msg)),
+            "{w}x{h}: {msg}\n{t}"
+        );
+        insta::assert_snapshot!(format!("long_message_{w}x{h}"), t);
+    }
+}
