@@ -335,3 +335,23 @@ fn a_long_message_wraps_and_is_never_cut() {
         insta::assert_snapshot!(format!("long_message_{w}x{h}"), t);
     }
 }
+
+#[test]
+fn the_shape_axis_keeps_0_0_5_and_1_beside_a_mass_marker() {
+    // A point mass added at mid-span: its marker stands where 0.5 was; the label moves aside.
+    for (w, h) in [(80, 24), (120, 40)] {
+        let t = text(&transport_with("<Tab>i"), w, h);
+        let axis = t
+            .lines()
+            .find(|l| l.contains("Hz││0"))
+            .unwrap_or_else(|| panic!("{t}"));
+        let shape_axis = &axis[axis.find("││").unwrap()..];
+        assert_eq!(shape_axis.matches('▲').count(), 2, "{shape_axis}");
+        for tick in ["0", "0.5", "1"] {
+            assert!(
+                shape_axis.split([' ', '│', '▲']).any(|s| s == tick),
+                "{w}x{h}: {tick} in {shape_axis}"
+            );
+        }
+    }
+}

@@ -125,8 +125,8 @@ fn legend_text(ymax: f64, pmax: f64, masses: bool, width: u16, theme: &Theme) ->
 }
 
 /// The axis of x/L under the plot: ticks at 0, 0.5 and 1 (and 0.25, 0.75 where there is
-/// room), and a marker at each point mass's station; a tick label that a marker would touch is
-/// left out (the ends last).
+/// room), and a marker at each point mass's station; a label of 0, 0.5 or 1 that a marker
+/// would touch moves beside it (up to 3 columns), one of 0.25 or 0.75 is left out.
 fn x_axis(f: &mut Frame, axis: Rect, masses: &[f64], theme: &Theme) {
     let w = axis.width;
     if w < 3 {
@@ -141,21 +141,36 @@ fn x_axis(f: &mut Frame, axis: Rect, masses: &[f64], theme: &Theme) {
         line[c] = glyph;
         taken[c] = true;
     }
-    let mut ticks: Vec<(f64, &str)> = vec![(0.0, "0"), (1.0, "1"), (0.5, "0.5")];
+    // 0, 1 and 0.5 always (moved beside a marker that stands on their place); 0.25 and 0.75
+    // where there is room and no marker.
+    let mut ticks: Vec<(f64, &str, bool)> =
+        vec![(0.0, "0", true), (1.0, "1", true), (0.5, "0.5", true)];
     if w >= 30 {
-        ticks.extend([(0.25, "0.25"), (0.75, "0.75")]);
+        ticks.extend([(0.25, "0.25", false), (0.75, "0.75", false)]);
     }
-    for (x, label) in ticks {
+    for (x, label, always) in ticks {
         let n = label.len() as u16;
         let c = col(x);
-        // Centred on its tick, inside the axis.
-        let start = c.saturating_sub(n / 2).min(w - n);
-        let (a, b) = (start as usize, (start + n) as usize);
-        let lo = a.saturating_sub(1);
-        let hi = (b + 1).min(w as usize);
-        if taken[lo..hi].iter().any(|&t| t) {
+        // Centred on its tick, inside the axis; else the nearest free place within 3 columns.
+        let centred = c.saturating_sub(n / 2).min(w - n) as i32;
+        let shifts: &[i32] = if always {
+            &[0, 1, -1, 2, -2, 3, -3]
+        } else {
+            &[0]
+        };
+        let free = |start: i32| {
+            if start < 0 || start + n as i32 > w as i32 {
+                return false;
+            }
+            let (a, b) = (start as usize, start as usize + n as usize);
+            let lo = a.saturating_sub(1);
+            let hi = (b + 1).min(w as usize);
+            !taken[lo..hi].iter().any(|&t| t)
+        };
+        let Some(start) = shifts.iter().map(|d| centred + d).find(|&s| free(s)) else {
             continue;
-        }
+        };
+        let a = start as usize;
         for (k, ch) in label.chars().enumerate() {
             line[a + k] = ch;
             taken[a + k] = true;
