@@ -172,6 +172,13 @@ fn status_messages_clear_on_the_next_action() {
     assert_eq!(a.message(), None, "a move clears the refusal");
     press(&mut a, "lll<Enter>abc<Enter><Esc>");
     assert_eq!(a.message(), None, "Esc clears it too");
+    // A key that means nothing (n) as well, as the terminal loop and render handle keys.
+    press(&mut a, "<Enter>abc<Enter>");
+    assert!(message(&a).contains("refused"));
+    for key in input::parse("n").unwrap() {
+        wingmodes::tui::handle_key(&mut a, key);
+    }
+    assert_eq!(a.message(), None, "n clears it");
 }
 
 #[test]

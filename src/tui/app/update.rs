@@ -17,11 +17,18 @@ pub fn action_for(app: &App, key: Key) -> Option<Action> {
     keymap::action_for(app.mode().keymap_mode(), key)
 }
 
-/// A key press, start to end: look it up, carry it out, return what the caller must do.
+/// A key press, start to end: look it up, carry it out, return what the caller must do. A key
+/// that means nothing in normal mode still ends the last action's message (it is about that
+/// action, not this key).
 pub fn handle_key(app: &mut App, key: Key) -> Effect {
     match action_for(app, key) {
         Some(action) => update(app, action),
-        None => Effect::None,
+        None => {
+            if matches!(app.mode, InputMode::Normal) {
+                app.message = None;
+            }
+            Effect::None
+        }
     }
 }
 
