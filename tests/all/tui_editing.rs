@@ -503,3 +503,64 @@ fn render_never_writes_an_export() {
     let names: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
     assert_eq!(names.len(), 1, "only the model: {names:?}");
 }
+
+// ---- nothing from a keystroke panics ------------------------------------------------------
+
+#[test]
+fn random_editing_keys_never_panic_and_keep_the_model_valid() {
+    // The new keys mixed with movement, panels, undo and prompts, on a wing with a point mass.
+    let tokens = [
+        "h",
+        "j",
+        "k",
+        "l",
+        "V",
+        "t",
+        "i",
+        "d",
+        "+",
+        "-",
+        "u",
+        "<C-r>",
+        "<Tab>",
+        "<S-Tab>",
+        "<Esc>",
+        "<Enter>*1.1<Enter>",
+        "<Enter>-10%<Enter>",
+        "<Enter>0<Enter>",
+        "<Enter>-70<Enter>",
+        "<Enter>0.45<Enter>",
+        "<Enter><Home>1<Enter>",
+        "<Enter>abc<Enter>",
+        "c",
+        "K",
+        "b",
+        "3",
+        "?",
+        "n",
+    ];
+    let mut a = App::new(
+        Model::load(&models().join("transport_wing.yaml")).unwrap(),
+        None,
+        "transport_wing.yaml".into(),
+    );
+    let mut seed: u64 = 0x10b;
+    for _ in 0..1500 {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let t = tokens[(seed >> 33) as usize % tokens.len()];
+        for key in input::parse(t).unwrap() {
+            let _ = wingmodes::tui::handle_key(&mut a, key);
+        }
+        assert!(a.model().validate().is_ok(), "after {t}");
+        assert!(a.row() < a.model().stations.len());
+        if let Some((lo, hi)) = a.selection() {
+            assert!(lo <= hi && hi < a.model().stations.len());
+        }
+    }
+    assert!(a.modified(), "the sequence edited something");
+    // The frames draw at both sizes.
+    let _ = wingmodes::tui::render::frame(&a, 80, 24);
+    let _ = wingmodes::tui::render::frame(&a, 120, 40);
+}

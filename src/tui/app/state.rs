@@ -1077,6 +1077,8 @@ impl App {
     /// Keep the cursors on rows that exist.
     fn clamp_cursors(&mut self) {
         self.row = self.row.min(self.model.stations.len().saturating_sub(1));
+        let last = self.model.stations.len().saturating_sub(1);
+        self.visual = self.visual.map(|v| v.min(last));
         self.air_row = self
             .air_row
             .min(fields::airplane_fields(&self.model).len().saturating_sub(1));
