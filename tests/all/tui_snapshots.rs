@@ -355,3 +355,10 @@ fn the_shape_axis_keeps_0_0_5_and_1_beside_a_mass_marker() {
         }
     }
 }
+
+#[test]
+fn a_selection_says_its_rows_and_how_it_ends() {
+    let a = transport_with("jjjjjVjjjjj");
+    assert!(text(&a, 80, 24).contains("rows 5-10 selected, V ends"));
+    assert!(text(&a, 120, 40).contains("rows 5-10 selected, V or Esc ends"));
+}

@@ -84,11 +84,25 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let focused = app.focus() == Panel::Stations;
     let stations = &app.model().stations;
     let selection = app.selection().filter(|_| focused);
-    let title = match selection {
-        Some((a, b)) => format!("Stations ({}): rows {a}-{b} selected", stations.len()),
-        None => format!("Stations ({})", stations.len()),
+    let n = stations.len();
+    let titles = match selection {
+        Some((a, b)) => {
+            // How to end it, from the key table (`V`, `Esc`).
+            let key = |a| {
+                crate::tui::keymap::key_for(crate::tui::keymap::Mode::Normal, a).unwrap_or_default()
+            };
+            let end = key(crate::tui::action::Action::Visual);
+            let esc = key(crate::tui::action::Action::Cancel);
+            vec![
+                format!("Stations ({n}): rows {a}-{b} selected, {end} or {esc} ends"),
+                format!("Stations ({n}): rows {a}-{b} selected, {end} ends"),
+                format!("Stations ({n}): rows {a}-{b} selected"),
+                format!("Stations: rows {a}-{b}"),
+            ]
+        }
+        None => vec![format!("Stations ({n})")],
     };
-    let block = theme.block(title, focused);
+    let block = theme.block_fit(&titles, area.width, focused);
     let inner = block.inner(area);
     f.render_widget(block, area);
     let value_w = if area.width >= WIDTH {
