@@ -444,7 +444,9 @@ fn x_exports_the_modes_table_and_the_shape_beside_the_model() {
         "{delta}"
     );
     assert!(delta > 0.0, "stiffer tip, higher frequency: {delta}");
-    assert_eq!(row3[10], "", "no MAC until mode tracking");
+    // Tracked by shape: mode 3 is still baseline mode 3, with a MAC of about 1.
+    let mac: f64 = row3[10].parse().expect("the MAC of the match");
+    assert!(mac > 0.99 && mac <= 1.0 + 1e-12, "{mac}");
     let rigid: Vec<&str> = lines[1].split(',').collect();
     assert_eq!((rigid[3], rigid[4], rigid[6]), ("true", "rigid", ""));
     // The shape: ξ, y, φ at 101 stations, as the solution gives them.
@@ -469,6 +471,7 @@ fn x_exports_the_modes_table_and_the_shape_beside_the_model() {
     };
     near(&doc["modes"][2]["delta_pct"], delta);
     near(&doc["modes"][2]["error_estimate"], err);
+    near(&doc["modes"][2]["mac"], mac);
     assert_eq!(doc["shape"]["mode"], 3);
     assert_eq!(doc["shape"]["xi"].as_array().unwrap().len(), 101);
     near(&doc["shape"]["y"][100], shape.y[100]);

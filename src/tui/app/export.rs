@@ -19,8 +19,7 @@
 //! exported, empty while it is computed (the JSON's `error_estimates` says `current`,
 //! `pending` or why there are none). The baseline columns (`baseline_n`,
 //! `baseline_frequency_hz`, `delta_pct`, `mac`) come from one function, [`baseline_match`]:
-//! today the baseline mode of the same number and no MAC, as the Modes panel compares; with
-//! mode tracking (issue 10a) its body becomes the tracked match.
+//! the mode tracking's match, as the Modes panel shows it (matched by shape, with the MAC).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -99,19 +98,20 @@ pub struct BaselineMatch {
     pub mac: Option<f64>,
 }
 
-/// The baseline match of mode `i` as the Modes panel shows it today: the baseline mode of the
-/// same number (Δ% by number, no MAC). Mode tracking (issue 10a, `App::tracking()`) replaces
-/// this body with its own match, one line: `app.tracking().map(|t| t.export_row(i))…`.
-fn baseline_match(app: &App, i: usize, m: &Mode) -> BaselineMatch {
-    let Some(b) = app.baseline().and_then(|b| b.get(i).copied()) else {
-        return BaselineMatch::default();
-    };
-    BaselineMatch {
-        baseline_n: Some(m.n),
-        baseline_hz: Some(b),
-        delta_pct: (b > 0.0 && !m.rigid).then(|| 100.0 * (m.hz() - b) / b),
-        mac: None,
-    }
+/// The baseline match of mode `i` as the Modes panel shows it: the mode tracking's match
+/// (`App::tracking()`: the baseline mode matched by shape, its frequency, the change and the
+/// MAC); all empty without a baseline, or with one of another case or coupling.
+fn baseline_match(app: &App, i: usize) -> BaselineMatch {
+    app.tracking()
+        .filter(|t| t.not_compared.is_none())
+        .and_then(|t| t.get(i))
+        .map(|t| BaselineMatch {
+            baseline_n: t.baseline_n,
+            baseline_hz: t.baseline_hz,
+            delta_pct: t.delta_pct,
+            mac: t.mac,
+        })
+        .unwrap_or_default()
 }
 
 /// Whether the error estimates belong to the solution exported: `current`, `pending` (being
@@ -156,7 +156,7 @@ impl Row {
             content: if m.rigid { "rigid" } else { m.content() },
             bending_fraction: m.bending_fraction,
             error_estimate,
-            baseline: baseline_match(app, i, m),
+            baseline: baseline_match(app, i),
         }
     }
 
