@@ -24,10 +24,22 @@ fn eng_digits(v: f64, digits: i32) -> String {
         return format!("{v}");
     }
     let mut exp3 = (v.abs().log10() / 3.0).floor() as i32 * 3;
-    let mut mant = v / 10f64.powi(exp3);
-    // Rounding to 4 figures may carry into the next power of 1000.
+    // 10^exp3 underflows to 0 below 1e-307 (a subnormal value showed as `infe-324`): scale
+    // in two steps there.
+    let mut mant = if exp3 < -300 {
+        (v * 1e300) / 10f64.powi(exp3 + 300)
+    } else {
+        v / 10f64.powi(exp3)
+    };
     let decimals = |m: f64| (digits - 1 - (m.abs().log10().floor() as i32).clamp(0, 2)).max(0);
     let mut text = format!("{:.*}", decimals(mant) as usize, mant);
+    // Rounding may add an integer digit (99.999 → "100.00"): then one decimal fewer.
+    if let Ok(r) = text.parse::<f64>()
+        && decimals(r) < decimals(mant)
+    {
+        text = format!("{:.*}", decimals(r) as usize, r);
+    }
+    // Rounding to 4 figures may carry into the next power of 1000.
     if text.trim_start_matches('-').starts_with("1000") {
         exp3 += 3;
         mant /= 1000.0;
@@ -116,6 +128,16 @@ mod tests {
         assert_eq!(freq(8.648711), "8.649");
         assert_eq!(freq(125.0097), "125.0");
         assert_eq!(freq(2837.11), "2837");
+    }
+
+    #[test]
+    fn engineering_notation_at_the_edges() {
+        // Subnormals showed as `infe-324`; the rounding boundary gave five figures.
+        assert_eq!(eng(4.9e-324), "4.941e-324");
+        assert_eq!(eng(1e-310), "100.0e-312");
+        assert_eq!(eng(9.9999e-5), "100.0e-6");
+        assert_eq!(eng(-99.999e-6), "-100.0e-6");
+        assert_eq!(eng(1e-300), "1.000e-300");
     }
 
     #[test]

@@ -603,3 +603,27 @@ fn an_x_edit_out_of_order_is_refused_as_the_edited_row() {
     press(&mut a, "<Enter><C-u>0.1<Enter>");
     assert_eq!(a.model().stations[2].x, 0.1);
 }
+
+#[test]
+fn minus_takes_back_plus_exactly() {
+    // Five `+` then five `-` left 0.049019999999999994 (marked modified, and saved so); one `+`
+    // on 0.025 gave 0.026250000000000002. Steps now land on 15-figure decimals.
+    let mut a = app();
+    let m0 = a.model().stations[0].m;
+    press(&mut a, "+++++-----");
+    assert_eq!(a.model().stations[0].m, m0);
+    press(&mut a, "+");
+    let up = a.model().stations[0].m;
+    assert_eq!(up, format!("{:.14e}", m0 * 1.05).parse::<f64>().unwrap());
+    assert!(
+        crate_num(up).len() <= 17,
+        "{} is a short decimal",
+        crate_num(up)
+    );
+    press(&mut a, "-");
+    assert_eq!(a.model().stations[0].m, m0);
+}
+
+fn crate_num(v: f64) -> String {
+    wingmodes::model::num(v)
+}

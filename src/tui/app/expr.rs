@@ -16,6 +16,15 @@ pub enum EditExpr {
     Divide(f64),
     /// `+x%` or `-x%`: the value times (1 + p/100), p signed.
     Percent(f64),
+    /// The `+` and `-` keys: the value times (or divided by) x, to 15 significant figures, so
+    /// that `-` takes back `+` exactly and a step writes a decimal the user would have typed
+    /// (`0.02625`, not `0.026250000000000002`). `up`: times, else divided.
+    Step { x: f64, up: bool },
+}
+
+/// `v` to 15 significant figures (every such decimal has a double of its own).
+fn significant_15(v: f64) -> f64 {
+    format!("{v:.14e}").parse().unwrap_or(v)
 }
 
 impl EditExpr {
@@ -32,6 +41,8 @@ impl EditExpr {
             EditExpr::Times(x) => v * x,
             EditExpr::Divide(x) => v / x,
             EditExpr::Percent(p) => v * (1.0 + p / 100.0),
+            EditExpr::Step { x, up: true } => significant_15(v * x),
+            EditExpr::Step { x, up: false } => significant_15(v / x),
         }
     }
 }
@@ -46,6 +57,8 @@ impl fmt::Display for EditExpr {
             EditExpr::Divide(x) => write!(f, "/{}", num(x)),
             EditExpr::Percent(p) if p < 0.0 => write!(f, "-{}%", num(-p)),
             EditExpr::Percent(p) => write!(f, "+{}%", num(p)),
+            EditExpr::Step { x, up: true } => write!(f, "*{}", num(x)),
+            EditExpr::Step { x, up: false } => write!(f, "/{}", num(x)),
         }
     }
 }

@@ -333,9 +333,13 @@ fn scale(app: &mut App, f: f64) {
     };
     let rows = selected_rows(app);
     let e = if f >= 1.0 {
-        EditExpr::Times(f)
+        EditExpr::Step { x: f, up: true }
     } else {
-        EditExpr::Divide(1.0 / f)
+        // 1/(1/1.05) need not be 1.05 to the last bit; the key means 1.05.
+        EditExpr::Step {
+            x: format!("{:.14e}", 1.0 / f).parse().unwrap_or(1.0 / f),
+            up: false,
+        }
     };
     let v = app.value_of(t);
     if rows.is_none() && v == 0.0 {
