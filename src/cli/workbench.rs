@@ -15,6 +15,7 @@ pub const EXIT_PANIC: u8 = 101;
 
 pub fn run(path: Option<&Path>, ascii: bool) -> Result<(), Failure> {
     let (mut app, session) = session::open(path, true).map_err(|e| e.to_string())?;
+    let from_stdin = path.is_some_and(|p| p.as_os_str() == "-");
     // Without a terminal to draw on, the setup would write its escape codes into a file or a
     // pipe before failing: say so at once instead. (Keys come from the controlling terminal,
     // so standard input may be the model, `wingmodes - < wing.yaml`.)
@@ -33,6 +34,12 @@ pub fn run(path: Option<&Path>, ascii: bool) -> Result<(), Failure> {
     })?;
     let kept = match kept {
         Kept::Nothing => "there were no unsaved edits".to_string(),
+        // A model read from standard input has no file to open again: its recovery file is
+        // only named, never offered (the next such session writes over it).
+        Kept::Written(p) if from_stdin => format!(
+            "the unsaved edits are in {} (a model file: open or copy it; a session on standard input is not offered it, and the next one writes over it)",
+            p.display()
+        ),
         Kept::Written(p) => format!(
             "the unsaved edits are in {} (opening the model again offers them; it is a model file too)",
             p.display()

@@ -326,3 +326,20 @@ fn on_every_shipped_model_one_edit_changes_one_line_and_an_insert_adds_one() {
     }
     assert!(count >= 4);
 }
+
+#[test]
+fn save_messages_say_what_was_written() {
+    // Save-as of an unedited model onto a new file said "nothing changed; the file is as it
+    // was"; an inserted station was counted as values rewritten.
+    let (d, path, state) = setup();
+    let (mut a, mut s) = open(&path, &state);
+    let new = d.path().join("copy.yaml");
+    press(&mut a, &mut s, &format!("w<C-u>{}<Enter>", new.display()));
+    assert!(new.exists());
+    let m = message(&a);
+    assert!(m.contains("the model as it was loaded"), "{m}");
+    press(&mut a, &mut s, "is");
+    let m = message(&a);
+    assert!(m.contains("1 entry inserted"), "{m}");
+    assert!(!m.contains("values rewritten"), "{m}");
+}

@@ -697,12 +697,18 @@ impl App {
         self.original = Some(text.text);
         self.identity = Some(saved.identity);
         let target = saved.target.display().to_string();
+        // Save-as onto another file writes it anew, even when no value changed.
+        let elsewhere = self.path.as_ref() != Some(&path);
         let how = match &text.layout {
-            Layout::Preserved => match text.edits.len() {
-                0 => "nothing changed; the file is as it was".to_string(),
-                1 => "1 value rewritten in place, the rest of the file kept".to_string(),
-                n => format!("{n} values rewritten in place, the rest of the file kept"),
-            },
+            Layout::Preserved if text.edits.is_empty() && elsewhere => {
+                "the model as it was loaded, comments and layout included".to_string()
+            }
+            Layout::Preserved if text.edits.is_empty() => {
+                "nothing changed; the file is as it was".to_string()
+            }
+            Layout::Preserved => {
+                format!("{}, the rest of the file kept", describe_edits(&text.edits))
+            }
             Layout::Rewritten(why) => {
                 format!("the whole file was rewritten ({why}): comments and layout are not kept")
             }
@@ -1174,6 +1180,39 @@ fn flutter_speed(r: &Result<Box<FlutterAnalysis>, String>) -> Option<f64> {
 }
 
 /// `3 s`, `5 min`, `2 h`, `4 days`.
+/// "1 value rewritten in place, 1 entry inserted": what a layout-keeping save changed.
+fn describe_edits(edits: &[crate::model::Edit]) -> String {
+    use crate::model::EditKind;
+    let count = |k: EditKind| edits.iter().filter(|e| e.kind == k).count();
+    let plural = |n: usize, one: &str, many: &str| {
+        if n == 1 {
+            format!("1 {one}")
+        } else {
+            format!("{n} {many}")
+        }
+    };
+    [
+        (
+            count(EditKind::Set),
+            "value rewritten in place",
+            "values rewritten in place",
+        ),
+        (
+            count(EditKind::Inserted),
+            "entry inserted",
+            "entries inserted",
+        ),
+        (count(EditKind::Deleted), "entry deleted", "entries deleted"),
+        (count(EditKind::Added), "key added", "keys added"),
+        (count(EditKind::Removed), "key removed", "keys removed"),
+    ]
+    .into_iter()
+    .filter(|(n, ..)| *n > 0)
+    .map(|(n, one, many)| plural(n, one, many))
+    .collect::<Vec<_>>()
+    .join(", ")
+}
+
 pub fn short_duration(secs: u64) -> String {
     match secs {
         s if s < 90 => format!("{s} s"),
