@@ -31,6 +31,7 @@ mod reference_fem;
 mod repros;
 mod sensitivity;
 mod tracking;
+mod tui_common;
 mod tui_editing;
 mod tui_pty;
 mod tui_recovery;

@@ -13,6 +13,8 @@ use wingmodes::Model;
 use wingmodes::tui::session::{self, Session};
 use wingmodes::tui::{App, Effect, action_for, input, update};
 
+use crate::tui_common::{line_diff, message};
+
 fn models() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("models")
 }
@@ -81,27 +83,6 @@ fn press(app: &mut App, k: &str) -> Vec<Effect> {
         }
     }
     effects
-}
-
-fn message(app: &App) -> String {
-    app.message().map(|m| m.text.clone()).unwrap_or_default()
-}
-
-/// The lines that differ: removed and added, between the common first and last lines.
-fn diff(a: &str, b: &str) -> (Vec<String>, Vec<String>) {
-    let a: Vec<&str> = a.lines().collect();
-    let b: Vec<&str> = b.lines().collect();
-    let mut pre = 0;
-    while pre < a.len() && pre < b.len() && a[pre] == b[pre] {
-        pre += 1;
-    }
-    let mut suf = 0;
-    while suf < a.len() - pre && suf < b.len() - pre && a[a.len() - 1 - suf] == b[b.len() - 1 - suf]
-    {
-        suf += 1;
-    }
-    let own = |v: &[&str]| v.iter().map(|s| s.to_string()).collect();
-    (own(&a[pre..a.len() - suf]), own(&b[pre..b.len() - suf]))
 }
 
 // ---- 1. the edit prompt ------------------------------------------------------------------
@@ -228,7 +209,7 @@ fn a_range_scale_changes_exactly_the_selected_cells_and_lines() {
     // Saving changes exactly those six lines, and only their GJ.
     c.press("s");
     let text = c.text();
-    let (old, new) = diff(&c.original, &text);
+    let (old, new) = line_diff(&c.original, &text);
     assert_eq!((old.len(), new.len()), (6, 6), "{old:?} -> {new:?}");
     for (o, n) in old.iter().zip(&new) {
         let cut = |l: &str| l[..l.find("GJ:").unwrap()].to_string();
@@ -333,7 +314,7 @@ fn i_and_d_act_on_the_focused_panel_and_point_masses_round_trip() {
     // Saved: the file gains exactly that entry.
     c.press("s");
     let text = c.text();
-    let (old, new) = diff(&c.original, &text);
+    let (old, new) = line_diff(&c.original, &text);
     assert!(old.is_empty(), "{old:?}");
     assert_eq!(new.len(), 1, "{new:?}");
     assert!(

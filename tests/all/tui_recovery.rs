@@ -10,32 +10,17 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use wingmodes::Model;
+use wingmodes::tui::App;
 use wingmodes::tui::app::InputMode;
 use wingmodes::tui::recovery::SUFFIX;
 use wingmodes::tui::session::{self, Exit, Kept, Session};
-use wingmodes::tui::{App, Effect, action_for, input, update};
+
+use crate::tui_common::press_session as press;
 
 const MODEL: &str = "# my wing\nname: t\nsemispan: 1.0\nstations:\n  - { x: 0, m: 1, me: 0, Im: 1, EI: 1, GJ: 1 }\n  - { x: 1, m: 1, me: 0, Im: 1, EI: 1, GJ: 1 }\n";
 
 fn open(path: Option<&Path>, state: &Path) -> (App, Session) {
     session::open_in(path, true, Some(state.to_path_buf())).unwrap()
-}
-
-fn press(app: &mut App, s: &mut Session, keys: &str) -> bool {
-    for key in input::parse(keys).unwrap() {
-        let Some(a) = action_for(app, key) else {
-            continue;
-        };
-        let mut e = update(app, a);
-        loop {
-            match e {
-                Effect::None => break,
-                Effect::Quit => return true,
-                other => e = session::perform(app, s, other),
-            }
-        }
-    }
-    false
 }
 
 fn setup() -> (tempfile::TempDir, PathBuf, PathBuf) {

@@ -11,34 +11,19 @@ use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 
 use wingmodes::Model;
+use wingmodes::tui::App;
 use wingmodes::tui::app::InputMode;
 use wingmodes::tui::session::{self, Session};
-use wingmodes::tui::{App, Effect, action_for, input, update};
+
+use crate::tui_common::{line_diff, message};
+
+use crate::tui_common::press_session as press;
 
 const MODEL: &str = "# my wing: comments are data too\nname: t   # the name\nsemispan: 1.0\nstations:\n  - { x: 0, m: 1, me: 0, Im: 1, EI: 1, GJ: 1 }   # root\n  - { x: 1, m: 1, me: 0, Im: 1, EI: 1, GJ: 1 }   # tip\n";
 
 /// The workbench on `path`, its recovery files kept in `state` (never the user's own).
 fn open(path: &Path, state: &Path) -> (App, Session) {
     session::open_in(Some(path), true, Some(state.to_path_buf())).unwrap()
-}
-
-/// Press keys as the terminal loop does: each effect is carried out on the disk at once.
-/// Returns whether the keys quit.
-fn press(app: &mut App, s: &mut Session, keys: &str) -> bool {
-    for key in input::parse(keys).unwrap() {
-        let Some(a) = action_for(app, key) else {
-            continue;
-        };
-        let mut e = update(app, a);
-        loop {
-            match e {
-                Effect::None => break,
-                Effect::Quit => return true,
-                other => e = session::perform(app, s, other),
-            }
-        }
-    }
-    false
 }
 
 fn setup() -> (tempfile::TempDir, PathBuf, PathBuf) {
@@ -49,27 +34,6 @@ fn setup() -> (tempfile::TempDir, PathBuf, PathBuf) {
     (dir, path, state)
 }
 
-fn message(app: &App) -> String {
-    app.message().map(|m| m.text.clone()).unwrap_or_default()
-}
-
-/// The lines that differ: removed and added, between the common first and last lines.
-fn diff(a: &str, b: &str) -> (Vec<String>, Vec<String>) {
-    let a: Vec<&str> = a.lines().collect();
-    let b: Vec<&str> = b.lines().collect();
-    let mut pre = 0;
-    while pre < a.len() && pre < b.len() && a[pre] == b[pre] {
-        pre += 1;
-    }
-    let mut suf = 0;
-    while suf < a.len() - pre && suf < b.len() - pre && a[a.len() - 1 - suf] == b[b.len() - 1 - suf]
-    {
-        suf += 1;
-    }
-    let own = |v: &[&str]| v.iter().map(|s| s.to_string()).collect();
-    (own(&a[pre..a.len() - suf]), own(&b[pre..b.len() - suf]))
-}
-
 #[test]
 fn s_keeps_comments_and_rewrites_only_the_edited_value() {
     let (_d, path, state) = setup();
@@ -78,7 +42,7 @@ fn s_keeps_comments_and_rewrites_only_the_edited_value() {
     press(&mut a, &mut s, "lll+s");
     let text = fs::read_to_string(&path).unwrap();
     assert_eq!(
-        diff(MODEL, &text),
+        line_diff(MODEL, &text),
         (
             vec!["  - { x: 0, m: 1, me: 0, Im: 1, EI: 1, GJ: 1 }   # root".to_string()],
             vec!["  - { x: 0, m: 1, me: 0, Im: 1, EI: 1.05, GJ: 1 }   # root".to_string()]
@@ -93,7 +57,7 @@ fn s_keeps_comments_and_rewrites_only_the_edited_value() {
     // The saved text is the original of the next save: a second edit changes one more line.
     press(&mut a, &mut s, "j+s");
     let text2 = fs::read_to_string(&path).unwrap();
-    assert_eq!(diff(&text, &text2).1.len(), 1);
+    assert_eq!(line_diff(&text, &text2).1.len(), 1);
     assert!(text2.starts_with("# my wing"));
 }
 
@@ -309,13 +273,13 @@ fn on_every_shipped_model_one_edit_changes_one_line_and_an_insert_adds_one() {
         // One value: EI of the first station, × 1.05.
         press(&mut a, &mut s, "lll+s");
         let edited = fs::read_to_string(&path).unwrap();
-        let (old, new) = diff(&original, &edited);
+        let (old, new) = line_diff(&original, &edited);
         assert_eq!((old.len(), new.len()), (1, 1), "{name}: {old:?} -> {new:?}");
         assert!(new[0].contains("EI:"), "{name}: {new:?}");
         // One station inserted after the first.
         press(&mut a, &mut s, "is");
         let inserted = fs::read_to_string(&path).unwrap();
-        let (old, new) = diff(&edited, &inserted);
+        let (old, new) = line_diff(&edited, &inserted);
         assert_eq!((old.len(), new.len()), (0, 1), "{name}: {old:?} -> {new:?}");
         assert_eq!(
             inserted.lines().count(),
