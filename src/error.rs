@@ -33,6 +33,8 @@ impl fmt::Display for Value {
 pub enum Rule {
     /// Not NaN, not infinite.
     Finite,
+    /// Zero, or a normal double (not below 2.2e-308 in magnitude).
+    Subnormal,
     /// Greater than zero.
     Positive,
     /// Zero or more.
@@ -117,6 +119,10 @@ impl fmt::Display for Reason<'_> {
             Rule::Positive => write!(f, "must be > 0 (got {got})"),
             Rule::NonNegative => write!(f, "must be >= 0 (got {got})"),
             Rule::FinitePositive => write!(f, "must be a finite number > 0 (got {got})"),
+            Rule::Subnormal => write!(
+                f,
+                "must be 0 or at least 2.2e-308 in magnitude, where doubles keep their precision (got {got})"
+            ),
             Rule::SquareInRange => write!(
                 f,
                 "must lie between 1e-150 and 1e150, where its square is still a double (got {got})"

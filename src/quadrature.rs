@@ -112,8 +112,13 @@ fn grading_cuts(p0: f64, p1: f64, out: &mut Vec<f64>) {
     if !(lo > 0.0 && hi > GRADE_RATIO * lo && hi.is_finite()) {
         return;
     }
-    // Distance (in interval lengths) from the zero of the property to the soft end.
+    // Distance (in interval lengths) from the zero of the property to the soft end. A ratio
+    // that underflows to 0 would never grow: no grading then (validation refuses the
+    // subnormal values that cause it; this keeps the loop finite whatever the input).
     let d = lo / (hi - lo);
+    if d.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return;
+    }
     let mut dist = GRADE_RATIO * d;
     while dist < d + 1.0 {
         let t = dist - d;
@@ -323,5 +328,22 @@ mod tests {
         let mut none = vec![];
         grading_cuts(1.0, 1.9, &mut none);
         assert!(none.is_empty());
+    }
+
+    #[test]
+    fn grading_ends_whatever_the_contrast() {
+        // lo/(hi − lo) underflowed to 0 for 1e-320 against 4e10 and the loop never ended
+        // (memory until the allocation failed). Every contrast of doubles now ends.
+        for (lo, hi) in [
+            (1e-320, 4e10),
+            (2.3e-308, 1e300),
+            (1e-300, 1e10),
+            (5e-324, 1.0),
+        ] {
+            let mut cuts = vec![];
+            grading_cuts(lo, hi, &mut cuts);
+            assert!(cuts.len() < 2200, "{lo} {hi}: {}", cuts.len());
+            assert!(cuts.iter().all(|t| (0.0..=1.0).contains(t)));
+        }
     }
 }

@@ -70,10 +70,14 @@ fn fail(field: Field, rule: Rule, v: f64) -> Result<(), FieldError> {
 }
 
 fn finite(field: Field, v: f64) -> Result<(), FieldError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
+    if !v.is_finite() {
         fail(field, Rule::Finite, v)
+    } else if v != 0.0 && !v.is_normal() {
+        // A subnormal double (below 2.2e-308) has lost its precision, and ratios against it
+        // underflow to zero (a grading loop that doubled that zero never ended).
+        fail(field, Rule::Subnormal, v)
+    } else {
+        Ok(())
     }
 }
 

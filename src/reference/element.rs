@@ -118,8 +118,12 @@ impl Linear {
         if hi <= 2.0 * lo || lo.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return;
         }
-        // Distance (in t) from the zero of the stiffness to the soft end.
+        // Distance (in t) from the zero of the stiffness to the soft end; one that underflows
+        // to 0 would never double.
         let d = lo / (hi - lo);
+        if d.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return;
+        }
         let mut dist = 2.0 * d;
         while dist < d + 1.0 {
             let t = dist - d;

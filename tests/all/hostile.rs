@@ -139,3 +139,22 @@ fn too_many_stations_for_the_reference_is_a_refusal_at_once() {
     let s = solve(&model, &cantilever(8)).unwrap();
     assert!(elastic_hz(&s).iter().all(|f| f.is_finite() && *f > 0.0));
 }
+
+#[test]
+fn a_subnormal_value_is_refused_by_validation() {
+    // GJ = 1e-320 at one station: the enriched quadrature's grading ratio underflowed to 0
+    // and its loop never ended (an abort at 4 GB, the workbench's terminal left raw). Now the
+    // model is refused with the field named; zero and normal values stay valid.
+    let mut model = wing(vec![
+        station(0.0, 1.0, 0.0, 1.0, 1.0, 1.0),
+        station(1.0, 1.0, 0.0, 1.0, 1.0, 1.0),
+    ]);
+    model.stations[0].gj = 1e-320;
+    let e = model.validate().unwrap_err();
+    assert_eq!(e.path.to_string(), "stations[0].GJ");
+    assert!(e.to_string().contains("at least 2.2e-308"), "{e}");
+    model.stations[0].gj = 1e-300;
+    assert!(model.validate().is_ok());
+    model.stations[0].me = 0.0;
+    assert!(model.validate().is_ok());
+}

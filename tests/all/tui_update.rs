@@ -627,3 +627,23 @@ fn minus_takes_back_plus_exactly() {
 fn crate_num(v: f64) -> String {
     wingmodes::model::num(v)
 }
+
+#[test]
+fn the_flutter_change_is_not_shown_against_another_case() {
+    // After `b` in the cantilever case and `c` (symmetric), the Modes panel said "not
+    // compared" while the status line showed "flutter 295.2 m/s (+115.1%)".
+    use wingmodes::tui::view::flutter::status_text;
+    let mut a = goland();
+    press(&mut a, "b");
+    assert!(a.baseline_flutter().is_some());
+    press(&mut a, "c");
+    a.wait_background(std::time::Duration::from_secs(60));
+    assert_eq!(a.baseline_flutter(), None);
+    let text = status_text(&a).unwrap();
+    assert!(!text.contains('%'), "{text}");
+    // Back in the baseline's case the change is shown again.
+    press(&mut a, "cc");
+    a.wait_background(std::time::Duration::from_secs(60));
+    assert!(a.baseline_flutter().is_some());
+    assert!(status_text(&a).unwrap().contains("(+0.0%)"));
+}

@@ -468,8 +468,17 @@ impl App {
     }
 
     /// The baseline's flutter speed: `None` without a baseline (or while its analysis is
-    /// still being computed), `Some(None)` when the baseline has no flutter point in range.
+    /// still being computed, or when the baseline is of another case or coupling, which is
+    /// not compared, as in the Modes panel), `Some(None)` when the baseline has no flutter
+    /// point in range.
     pub fn baseline_flutter(&self) -> Option<Option<f64>> {
+        if self
+            .tracking
+            .as_ref()
+            .is_some_and(|t| t.not_compared.is_some())
+        {
+            return None;
+        }
         self.baseline_flutter.and_then(|(_, s)| s)
     }
 
