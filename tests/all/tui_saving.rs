@@ -307,3 +307,48 @@ fn save_messages_say_what_was_written() {
     assert!(m.contains("1 entry inserted"), "{m}");
     assert!(!m.contains("values rewritten"), "{m}");
 }
+
+#[test]
+fn the_first_point_mass_is_saved_as_one_entry_and_the_basis_follows() {
+    // Adding a point mass to the Goland wing switched the model's default basis to enriched
+    // while the session kept cantilever; the save pinned `basis: cantilever` and that insert
+    // made the whole file rewritten, its comments lost. The session now follows the default
+    // (a basis chosen with `e` stays) and the file gains exactly the new entry.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("goland.yaml");
+    let original = fs::read_to_string(crate::common::model_path("goland_wing.yaml")).unwrap();
+    fs::write(&path, &original).unwrap();
+    let state = dir.path().join("state");
+    let (mut a, mut s) = open(&path, &state);
+    assert_eq!(a.analysis().basis.as_str(), "cantilever");
+    press(&mut a, &mut s, "<Tab>i");
+    assert_eq!(a.analysis().basis.as_str(), "enriched");
+    press(&mut a, &mut s, "s");
+    let m = message(&a);
+    assert!(m.contains("the rest of the file kept"), "{m}");
+    let saved = fs::read_to_string(&path).unwrap();
+    let (gone, came) = line_diff(&original, &saved);
+    assert!(gone.is_empty(), "{gone:?}");
+    assert!(
+        !came.is_empty() && came.iter().all(|l| !l.contains("basis")),
+        "{came:?}"
+    );
+    assert_eq!(
+        saved
+            .lines()
+            .filter(|l| l.trim_start().starts_with('#'))
+            .count(),
+        original
+            .lines()
+            .filter(|l| l.trim_start().starts_with('#'))
+            .count()
+    );
+    // Undo takes the basis back with the mass.
+    press(&mut a, &mut s, "u");
+    assert_eq!(a.analysis().basis.as_str(), "cantilever");
+    // A basis the user chose stays through an edit.
+    press(&mut a, &mut s, "e");
+    let chosen = a.analysis().basis;
+    press(&mut a, &mut s, "i");
+    assert_eq!(a.analysis().basis, chosen);
+}

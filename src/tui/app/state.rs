@@ -1017,6 +1017,8 @@ impl App {
             }
             c => c,
         };
+        let basis_before = self.analysis.basis;
+        let follows = self.follows_default_basis(&change);
         self.apply(&change, true);
         if let Err(mut e) = self.model.validate() {
             // An x edit that puts the row out of order is refused as that row's, not as the
@@ -1039,9 +1041,13 @@ impl App {
         // leave the panels showing the results of a model that no longer exists. (A model
         // that could not be solved when it was opened takes any valid edit, so that it can be
         // repaired one value at a time.)
+        if follows {
+            self.analysis.basis = Analysis::from_model(&self.model).basis;
+        }
         if let Err(e) = self.resolve() {
             if self.solution.is_some() {
                 self.apply(&change, false);
+                self.analysis.basis = basis_before;
                 self.solve_error = None;
                 self.error(format!("refused: {what}: cannot solve: {e}"));
                 return false;
@@ -1082,11 +1088,25 @@ impl App {
         let Some(c) = c else {
             return false;
         };
+        let follows = self.follows_default_basis(&c);
         self.apply(&c, !back);
+        if follows {
+            self.analysis.basis = Analysis::from_model(&self.model).basis;
+        }
         self.clamp_cursors();
         let _ = self.resolve();
         self.changed();
         true
+    }
+
+    /// Whether the session's basis is the model's default and follows it through `change`:
+    /// the default is the enriched basis wherever the model has point masses or steps, so
+    /// adding the first point mass switches to it (and deleting the last one back), unless
+    /// the user chose a basis (`e`), which stays. Pinning the old basis in the file instead
+    /// made the first point mass a rewrite of the whole file.
+    fn follows_default_basis(&self, change: &Change) -> bool {
+        !matches!(change, Change::Analysis { .. })
+            && self.analysis.basis == Analysis::from_model(&self.model).basis
     }
 
     /// Keep the cursors on rows that exist.
