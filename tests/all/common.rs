@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
+use wingmodes::model::Station;
 use wingmodes::{Analysis, Case, Coupling, Model, Solution, solve};
 
 pub fn model_path(name: &str) -> PathBuf {
@@ -103,4 +104,34 @@ pub fn transport_with_aero() -> Model {
     });
     m.validate().unwrap_or_else(|e| panic!("{e}"));
     m
+}
+
+/// A station without aerodynamic data.
+pub fn station(x: f64, m: f64, me: f64, im: f64, ei: f64, gj: f64) -> Station {
+    Station {
+        x,
+        m,
+        me,
+        im,
+        ei,
+        gj,
+        chord: None,
+        ea: None,
+    }
+}
+
+/// An unswept wing of the given stations on a rigid root, nothing else (not validated).
+pub fn bare_wing(name: &str, semispan: f64, stations: Vec<Station>) -> Model {
+    Model {
+        name: name.into(),
+        units: String::new(),
+        semispan,
+        sweep_deg: 0.0,
+        stations,
+        fuselage: Default::default(),
+        point_masses: Vec::new(),
+        suspension: Default::default(),
+        analysis: Default::default(),
+        aero: None,
+    }
 }

@@ -10,32 +10,8 @@ use wingmodes::exact::UniformWing;
 use wingmodes::model::{BasisKind, Station};
 use wingmodes::{Analysis, Case, Coupling, Model, estimate, reference, solve};
 
-fn station(x: f64, m: f64, me: f64, im: f64, ei: f64, gj: f64) -> Station {
-    Station {
-        x,
-        m,
-        me,
-        im,
-        ei,
-        gj,
-        chord: None,
-        ea: None,
-    }
-}
-
 fn wing(stations: Vec<Station>) -> Model {
-    let model = Model {
-        name: "hostile".into(),
-        units: String::new(),
-        semispan: 1.0,
-        sweep_deg: 0.0,
-        stations,
-        fuselage: Default::default(),
-        point_masses: Vec::new(),
-        suspension: Default::default(),
-        analysis: Default::default(),
-        aero: None,
-    };
+    let model = bare_wing("hostile", 1.0, stations);
     model.validate().unwrap();
     model
 }

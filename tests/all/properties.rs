@@ -256,6 +256,24 @@ fn solve_and_sweep_agree_on_every_root_by_both_methods() {
                 assert_rel(*r, *e, 1e-8, &format!("seed {seed} {case} {method:?} root"));
             }
         }
+        // The LU determinant of an ill-conditioned pencil can vanish off the true root: on
+        // seed 91 (antisymmetric) the grid ω_max·(i/n) instead of ω_max·i/n, a change of one
+        // rounding in some points, gave a root 2e-3 off. Roots are checked against the Sturm
+        // counts on either side (`determinant::certified`), so no grid may move one; these
+        // grids are a sample, the seed-91 grid itself cannot be asked for through the API.
+        for (points, shift) in [
+            (137, 0.0),
+            (263, 0.0),
+            (200, 1e-15),
+            (200, 3e-15),
+            (200, 1e-9),
+        ] {
+            let sw = s.sweep(wmax * (1.0 + shift), points, Method::Lu).unwrap();
+            assert_eq!(sw.roots.len(), eig.len(), "seed {seed} {points} points");
+            for (r, e) in sw.roots.iter().zip(&eig) {
+                assert_rel(*r, *e, 1e-8, &format!("seed {seed} {case} {points} points"));
+            }
+        }
     }
 }
 
@@ -366,37 +384,4 @@ fn error_estimates_are_honest_against_the_exact_solutions_of_uniform_wings() {
         }
     }
     assert!(checked > 200, "{checked}");
-}
-
-#[test]
-fn lu_sweep_roots_are_right_on_any_grid() {
-    // The LU determinant of an ill-conditioned pencil can vanish off the true root: on seed 91
-    // (antisymmetric) the grid ω_max·(i/n) instead of ω_max·i/n, a change of one rounding in
-    // some points, gave a root 2e-3 off. Roots are now checked against the Sturm counts on
-    // either side (`determinant::certified`), so no grid may move one; these grids are a
-    // sample, the seed-91 grid itself cannot be asked for through the API.
-    for seed in 0..WINGS {
-        let m = random_wing(seed);
-        let case = case_of(seed);
-        let s = solve(&m, &analysis(case, 5, BasisKind::ALL[(seed % 2) as usize])).unwrap();
-        let wmax = s.auto_omega_max();
-        let eig: Vec<f64> = s
-            .elastic()
-            .map(|m| m.omega)
-            .filter(|&w| w <= wmax)
-            .collect();
-        for (points, shift) in [
-            (137, 0.0),
-            (263, 0.0),
-            (200, 1e-15),
-            (200, 3e-15),
-            (200, 1e-9),
-        ] {
-            let sw = s.sweep(wmax * (1.0 + shift), points, Method::Lu).unwrap();
-            assert_eq!(sw.roots.len(), eig.len(), "seed {seed} {points} points");
-            for (r, e) in sw.roots.iter().zip(&eig) {
-                assert_rel(*r, *e, 1e-8, &format!("seed {seed} {case} {points} points"));
-            }
-        }
-    }
 }

@@ -72,28 +72,8 @@ fn free_free_lambda(k: usize) -> f64 {
 }
 
 fn uniform(l: f64, m: f64, me: f64, im: f64, ei: f64, gj: f64) -> Model {
-    let st = |x| Station {
-        x,
-        m,
-        me,
-        im,
-        ei,
-        gj,
-        chord: None,
-        ea: None,
-    };
-    let model = Model {
-        name: "uniform".into(),
-        units: String::new(),
-        semispan: l,
-        sweep_deg: 0.0,
-        stations: vec![st(0.0), st(1.0)],
-        fuselage: Default::default(),
-        point_masses: Vec::new(),
-        suspension: Default::default(),
-        analysis: Default::default(),
-        aero: None,
-    };
+    let st = |x| station(x, m, me, im, ei, gj);
+    let model = bare_wing("uniform", l, vec![st(0.0), st(1.0)]);
     if m > 0.0 {
         model.validate().unwrap();
     }
