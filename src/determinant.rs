@@ -14,109 +14,19 @@
 //! Rigid-body roots (ω = 0) contribute the factor 1 and are counted from the structure; the
 //! infinite roots of massless directions are not in the pencil at all.
 
-use nalgebra::{DMatrix, SymmetricTridiagonal};
+use nalgebra::SymmetricTridiagonal;
 
 use crate::eigen::Pencil;
 use crate::error::{NotBracketed, ParseNameError};
+pub use crate::linalg::{SignedLog, lu_determinant, lu_determinant_in_place};
 use crate::roots;
 
-/// The LU route folds its running product of pivots into the logarithm whenever it leaves
-/// this range, far inside f64's so that one more pivot cannot overflow it.
-const PRODUCT_RANGE: std::ops::RangeInclusive<f64> = 1e-150..=1e150;
 /// Halvings at most of the sweep's first point while elastic roots lie below it (every root
 /// is positive, and 1100 halvings reach below the smallest positive double).
 const MAX_HALVINGS: usize = 1100;
 /// Bisection on the Sturm count stops when a piece is narrower than this (relative): the
 /// roots left in it are coincident to rounding, a repeated root.
 const REPEATED_WIDTH: f64 = 1e-14;
-
-/// `sign · 10^log10`; `sign` is −1, 0 or +1.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SignedLog {
-    pub sign: f64,
-    pub log10: f64,
-}
-
-impl SignedLog {
-    pub const ZERO: SignedLog = SignedLog {
-        sign: 0.0,
-        log10: f64::NEG_INFINITY,
-    };
-
-    /// The signed logarithmic chart coordinate `sign · log10(1 + |D|/ε)`.
-    pub fn chart(&self, eps_log10: f64) -> f64 {
-        if self.sign == 0.0 {
-            return 0.0;
-        }
-        let x = self.log10 - eps_log10;
-        // log10(1 + 10^x), stable for either sign of x.
-        let y = if x > 0.0 {
-            x + (1.0 + 10f64.powf(-x)).log10()
-        } else {
-            (1.0 + 10f64.powf(x)).log10()
-        };
-        self.sign * y
-    }
-}
-
-/// `log10|det A|` and the sign of `det A` by LU with partial pivoting (the paper's Crout
-/// method up to ordering).
-pub fn lu_determinant(a: DMatrix<f64>) -> SignedLog {
-    let n = a.nrows();
-    let mut data = a.data.as_vec().clone();
-    lu_determinant_in_place(&mut data, n)
-}
-
-/// LU with partial pivoting of a column-major `n × n` matrix, overwriting it; returns the
-/// determinant. Only what the determinant needs is computed: columns left of the pivot are never
-/// touched again, and the inner loop runs down contiguous columns.
-pub fn lu_determinant_in_place(a: &mut [f64], n: usize) -> SignedLog {
-    let mut sign = 1.0;
-    let mut log10 = 0.0;
-    let mut prod = 1.0f64;
-    for k in 0..n {
-        let col = k * n;
-        let (mut p, mut big) = (k, a[col + k].abs());
-        for i in k + 1..n {
-            let v = a[col + i].abs();
-            if v > big {
-                p = i;
-                big = v;
-            }
-        }
-        if big == 0.0 || !big.is_finite() {
-            return SignedLog::ZERO;
-        }
-        if p != k {
-            sign = -sign;
-            for j in k..n {
-                a.swap(j * n + k, j * n + p);
-            }
-        }
-        let pivot = a[col + k];
-        prod *= pivot;
-        if !PRODUCT_RANGE.contains(&prod.abs()) {
-            log10 += prod.abs().log10();
-            prod = prod.signum();
-        }
-        let inv = 1.0 / pivot;
-        for i in k + 1..n {
-            a[col + i] *= inv;
-        }
-        let (left, right) = a.split_at_mut((k + 1) * n);
-        let lcol = &left[col + k + 1..col + n];
-        for c in right.chunks_exact_mut(n) {
-            let akj = c[k];
-            for (x, l) in c[k + 1..].iter_mut().zip(lcol) {
-                *x -= l * akj;
-            }
-        }
-    }
-    SignedLog {
-        sign: sign * prod.signum(),
-        log10: log10 + prod.abs().log10(),
-    }
-}
 
 /// The closed form `Π (1 − ω_i²/ω²)` from known eigenvalues ω_i².
 pub fn product_form(omega2: &[f64], omega: f64) -> SignedLog {

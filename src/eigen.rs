@@ -431,8 +431,10 @@ impl Pencil {
                 symmetrize(w.transpose() * k_c * &w),
             )
         };
-        let ln_det_m =
-            crate::determinant::lu_determinant(m.clone()).log10 * std::f64::consts::LN_10;
+        // M is symmetric positive definite here (massless directions condensed out).
+        let ln_det_m = crate::linalg::ln_det_spd(m.clone()).unwrap_or_else(|| {
+            crate::linalg::lu_determinant(m.clone()).log10 * std::f64::consts::LN_10
+        });
         // Rayleigh quotients are needed for the roots below σ only (none without a shift).
         let (to_x, k_x, m_x) = if sigma > 0.0 {
             (b, k_s_full, m_s_full)

@@ -54,6 +54,7 @@
 //! | [`assignment`] | the optimal one-to-one assignment (Kuhn–Munkres) for mode tracking and flutter branches |
 //! | [`boundary`] | the maps `q = T r` for each case and coupling |
 //! | [`eigen`] | the generalized symmetric eigenproblem |
+//! | [`linalg`] | the signed log-determinant by LU, and by Cholesky where symmetric positive definite |
 //! | [`determinant`] | `D(ω)` by LU and by the tridiagonal/Sturm route; sweeps and roots |
 //! | [`roots`] | Brent, bisection and Newton for scalar roots |
 //! | [`shapes`] | mode shapes and nodes |
@@ -80,6 +81,7 @@ pub mod error;
 pub mod estimate;
 pub mod exact;
 pub mod flutter;
+pub mod linalg;
 pub mod mass;
 pub mod model;
 pub mod nastran;

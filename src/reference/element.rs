@@ -20,7 +20,7 @@
 //! subintervals whose length grows geometrically away from the soft end of the element (where
 //! the integrand varies fastest), which is accurate to rounding for any stiffness ratio.
 
-use super::mesh::{Coef, Scaled};
+use super::scaled::{Coef, Scaled};
 
 /// Most moment (or torque) coefficients.
 pub const NQ: usize = 4;

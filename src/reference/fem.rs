@@ -70,8 +70,10 @@ use std::f64::consts::PI;
 
 use super::FemError;
 use super::eigen::Sturm;
-pub use super::mesh::Order;
-use super::mesh::{Plan, Scaled, System};
+use super::mesh::System;
+pub use super::plan::Order;
+use super::plan::Plan;
+use super::scaled::Scaled;
 use crate::model::{Case, Coupling, Model};
 
 /// Rounding floor of a relative frequency uncertainty.

@@ -6,8 +6,12 @@
 //! can check each other on wings that have no closed-form solution (tapered wings, engines,
 //! steps, lumped stick models).
 //!
-//! * [`fem`]: the mesh, the element matrices, the root conditions and the refinement with
-//!   Richardson extrapolation; [`fem::solve`] is the entry point.
+//! * [`fem`]: the refinement with Richardson extrapolation; [`fem::solve`] is the entry point;
+//! * `scaled`: the model in scaled form, with the free root coordinates of a case;
+//! * `plan`: where the nodes go (stations, point masses) and the element degrees;
+//! * `element`: one element's shapes, stiffness and mass;
+//! * `mesh`: the degrees of freedom of one mesh and its assembled matrices;
+//! * `eigen`: the lowest eigenvalues by Sturm counts, and their vectors;
 //! * [`banded`]: banded symmetric LDLᵀ with a small dense border, for the Sturm counts.
 //!
 //! Errors are the typed [`FemError`] (in [`crate::error`]); no input that passes
@@ -21,6 +25,8 @@ mod eigen;
 mod element;
 pub mod fem;
 mod mesh;
+mod plan;
+mod scaled;
 
 pub use fem::{
     LevelSummary, MAX_STATIONS, MeshSolution, MeshSpec, ModeShape, Options, Reference, solve,
