@@ -81,7 +81,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use super::FlutterError;
 use crate::basis::Jet;
-use crate::model::{Case, Model};
+use crate::model::{Case, Model, Side, StationTable};
 use crate::quadrature::Rule;
 use crate::solver::Solution;
 
@@ -209,44 +209,14 @@ fn outer(m: &mut DMatrix<f64>, alpha: f64, x: &DVector<f64>, y: &DVector<f64>) {
     m.ger(alpha, x, y, 1.0);
 }
 
-fn lerp(a: f64, b: f64, t: f64) -> f64 {
-    a * (1.0 - t) + b * t
-}
-
-/// Chord and elastic-axis position of a section.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Section {
-    chord: f64,
-    ea: f64,
-}
-
-/// The section data of every station (present on all of them in a valid model with an `aero`
-/// block).
-fn sections(model: &Model) -> Result<Vec<Section>, FlutterError> {
-    model
-        .stations
-        .iter()
-        .map(|s| match (s.chord, s.ea) {
-            (Some(chord), Some(ea)) => Ok(Section { chord, ea }),
-            _ => Err(FlutterError::NoAero),
-        })
-        .collect()
-}
-
-/// The section data interpolated at ξ (inboard value at a step).
-fn section_at(model: &Model, st: &[Section], xi: f64) -> Section {
-    let xs: Vec<f64> = model.stations.iter().map(|s| s.x).collect();
-    for k in 0..xs.len().saturating_sub(1) {
-        let (a, b) = (xs[k], xs[k + 1]);
-        if b > a && xi >= a && xi <= b {
-            let t = (xi - a) / (b - a);
-            return Section {
-                chord: lerp(st[k].chord, st[k + 1].chord, t),
-                ea: lerp(st[k].ea, st[k + 1].ea, t),
-            };
-        }
+/// The chord and elastic-axis position at ξ inside station interval `k`, from the station
+/// table's one interpolation (the structural assembly's): `NoAero` where a row lacks them.
+fn section(table: &StationTable, k: usize, xi: f64) -> Result<(f64, f64), FlutterError> {
+    let s = table.in_interval(k, xi);
+    match (s.chord, s.ea) {
+        (Some(c), Some(e)) => Ok((c, e)),
+        _ => Err(FlutterError::NoAero),
     }
-    st[st.len() - 1]
 }
 
 impl ModalAero {
@@ -266,7 +236,7 @@ impl ModalAero {
     ) -> Result<ModalAero, FlutterError> {
         let aero = model.aero.ok_or(FlutterError::NoAero)?;
         model.validate()?;
-        let sections = sections(model)?;
+        let table = model.table();
         let all = solution.modes();
         // The rigid-body modes always take part; then the lowest elastic ones, as many as
         // asked for and the analysis has.
@@ -277,7 +247,11 @@ impl ModalAero {
         let l = model.semispan;
         let sweep = model.sweep();
         let (sin, cos) = sweep.sin_cos();
-        let b_ref = 0.5 * section_at(model, &sections, REFERENCE_STATION).chord;
+        let b_ref = 0.5
+            * table
+                .at(REFERENCE_STATION, Side::Inboard)
+                .chord
+                .ok_or(FlutterError::NoAero)?;
         // V_n/ω = νc/k and V_s/ω = τc/k.
         let nu_c = b_ref * cos;
         let tau_c = b_ref * sin;
@@ -302,10 +276,10 @@ impl ModalAero {
             f: DVector<f64>,
         }
         let mut strips = Vec::with_capacity(rule.len());
-        for (p, &(k, t)) in rule.intervals().iter().enumerate() {
-            let (s0, s1) = (&sections[k], &sections[k + 1]);
-            let b = 0.5 * lerp(s0.chord, s1.chord, t);
-            let a = 2.0 * lerp(s0.ea, s1.ea, t) - 1.0;
+        for (p, &(k, xi)) in rule.intervals().iter().enumerate() {
+            let (chord, ea) = section(&table, k, xi)?;
+            let b = 0.5 * chord;
+            let a = 2.0 * ea - 1.0;
             strips.push(Strip {
                 b,
                 a,
