@@ -1,5 +1,6 @@
-//! Scalar root finders shared by the basis, the exact references and the determinant:
-//! Brent's method on a bracketed sign change, bisection to full precision, and Newton's method
+//! Scalar root finders shared by the basis, the exact references, the determinant and the
+//! flutter solvers: Brent's method on a bracketed sign change (also for costly functions that
+//! may fail, with the reason it stopped), bisection to full precision, and Newton's method
 //! from a good start.
 
 use crate::error::NotBracketed;
@@ -12,19 +13,67 @@ const BRENT_MAX_ITER: usize = 200;
 /// root. `f(a)` and `f(b)` must differ in sign (or one be zero), else the root is not
 /// bracketed and nothing is searched.
 pub fn brent(f: impl Fn(f64) -> f64, a: f64, b: f64) -> Result<f64, NotBracketed> {
+    let (fa, fb) = (f(a), f(b));
+    brent_bracketed(|x| Some(f(x)), (a, fa), (b, fb), 0.0).map(|r| r.root)
+}
+
+/// Why [`brent_bracketed`] stopped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stop {
+    /// The bracket is narrower than the tolerance.
+    Converged,
+    /// `f` is exactly zero at the root.
+    Zero,
+    /// The iteration cap was reached (the bracket is still valid).
+    Iterations,
+    /// `f` could not be evaluated at `x` (it returned `None` or a NaN); the root is the
+    /// secant of the last bracket.
+    Failed { x: f64 },
+}
+
+/// The result of a bracketed search: the root, the last bracket (`lo ≤ root ≤ hi`, with a
+/// sign change of `f` across it unless `f` vanished), the evaluations spent and why it stopped.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bracketed {
+    pub root: f64,
+    pub lo: f64,
+    pub hi: f64,
+    pub evaluations: usize,
+    pub stop: Stop,
+}
+
+/// Brent's method on a bracket whose end values are already known, for a function that may
+/// fail (`None`) and is costly to evaluate: stops when the bracket is below
+/// `rel_tol · |x|` (never below about two units in the last place), when `f` vanishes, when
+/// it fails, or after [`BRENT_MAX_ITER`] steps, and says which. `fa` and `fb` must differ in
+/// sign (or one be zero).
+pub fn brent_bracketed(
+    mut f: impl FnMut(f64) -> Option<f64>,
+    (a, fa): (f64, f64),
+    (b, fb): (f64, f64),
+    rel_tol: f64,
+) -> Result<Bracketed, NotBracketed> {
     let (mut a, mut b) = (a, b);
-    let (mut fa, mut fb) = (f(a), f(b));
+    let (mut fa, mut fb) = (fa, fb);
+    let done = |root: f64, lo: f64, hi: f64, evaluations: usize, stop: Stop| Bracketed {
+        root,
+        lo: lo.min(hi),
+        hi: lo.max(hi),
+        evaluations,
+        stop,
+    };
     if fa == 0.0 {
-        return Ok(a);
+        return Ok(done(a, a, a, 0, Stop::Zero));
     }
     if fb == 0.0 {
-        return Ok(b);
+        return Ok(done(b, b, b, 0, Stop::Zero));
     }
     if fa.signum() == fb.signum() || fa.is_nan() || fb.is_nan() {
         return Err(NotBracketed { a, b });
     }
     let (mut c, mut fc) = (a, fa);
     let (mut d, mut e) = (b - a, b - a);
+    let mut evaluations = 0;
     for _ in 0..BRENT_MAX_ITER {
         if fb.signum() == fc.signum() {
             c = a;
@@ -40,10 +89,15 @@ pub fn brent(f: impl Fn(f64) -> f64, a: f64, b: f64) -> Result<f64, NotBracketed
             fb = fc;
             fc = fa;
         }
-        let tol = 2.0 * f64::EPSILON * b.abs() + 1e-300;
+        let tol = (2.0 * f64::EPSILON).max(0.5 * rel_tol) * b.abs() + 1e-300;
         let m = 0.5 * (c - b);
         if m.abs() <= tol || fb == 0.0 {
-            return Ok(b);
+            let stop = if fb == 0.0 {
+                Stop::Zero
+            } else {
+                Stop::Converged
+            };
+            return Ok(done(b, b, c, evaluations, stop));
         }
         if e.abs() >= tol && fa.abs() > fb.abs() {
             // Inverse quadratic interpolation, or the secant when only two points differ.
@@ -76,10 +130,22 @@ pub fn brent(f: impl Fn(f64) -> f64, a: f64, b: f64) -> Result<f64, NotBracketed
         }
         a = b;
         fa = fb;
-        b += if d.abs() > tol { d } else { tol * m.signum() };
-        fb = f(b);
+        let x = b + if d.abs() > tol { d } else { tol * m.signum() };
+        evaluations += 1;
+        match f(x).filter(|v| !v.is_nan()) {
+            Some(v) => {
+                b = x;
+                fb = v;
+            }
+            None => {
+                // The secant of what is left: b (just moved to `a`) and c bracket the root.
+                let t = if fa != fc { fa / (fa - fc) } else { 0.5 };
+                let root = a + t * (c - a);
+                return Ok(done(root, a, c, evaluations, Stop::Failed { x }));
+            }
+        }
     }
-    Ok(b)
+    Ok(done(b, b, c, evaluations, Stop::Iterations))
 }
 
 /// A root of `f` in `[a, b]` by bisection until the midpoint no longer moves: slow but exact
@@ -120,4 +186,38 @@ pub fn newton(g_dg: impl Fn(f64) -> (f64, f64), x0: f64, max_iter: usize, rel_to
         }
     }
     x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bracketed_search_says_why_it_stopped() {
+        let f = |x: f64| Some(x * x - 2.0);
+        let r = brent_bracketed(f, (1.0, -1.0), (2.0, 2.0), 1e-12).unwrap();
+        assert_eq!(r.stop, Stop::Converged);
+        assert!((r.root - 2f64.sqrt()).abs() < 2e-12, "{r:?}");
+        assert!(r.lo <= r.root && r.root <= r.hi && r.hi - r.lo < 1e-11);
+        // Full precision with a zero tolerance, as `brent`.
+        let full = brent_bracketed(f, (1.0, -1.0), (2.0, 2.0), 0.0).unwrap();
+        assert!((full.root - 2f64.sqrt()).abs() <= 4.0 * f64::EPSILON);
+        assert_eq!(brent(|x| x * x - 2.0, 1.0, 2.0).unwrap(), full.root);
+        // An exact zero, a failure and no bracket.
+        let z = brent_bracketed(|x| Some(x - 1.5), (1.0, -0.5), (2.0, 0.5), 0.0).unwrap();
+        assert_eq!((z.root, z.stop), (1.5, Stop::Zero));
+        let fails = brent_bracketed(
+            |x| (x < 1.2).then_some(x - 1.5),
+            (1.0, -0.5),
+            (2.0, 0.5),
+            1e-12,
+        )
+        .unwrap();
+        assert!(
+            matches!(fails.stop, Stop::Failed { x } if x >= 1.2),
+            "{fails:?}"
+        );
+        assert!(fails.lo <= fails.root && fails.root <= fails.hi);
+        assert!(brent_bracketed(f, (2.0, 2.0), (3.0, 7.0), 0.0).is_err());
+    }
 }

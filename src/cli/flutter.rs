@@ -20,11 +20,16 @@ pub fn run(args: &FlutterArgs) -> Result<(), Failure> {
         FlutterError::NoAero => format!("{}: {e}", args.analysis.model.display()),
         e => format!("{}: {e}", l.model.name),
     })?;
+    for w in &r.warnings {
+        super::note(&format!("wingmodes: warning: {w}"));
+    }
     if args.json {
         let mut v = serde_json::to_value(&r).map_err(|e| format!("cannot write JSON: {e}"))?;
         if let Some(o) = v.as_object_mut() {
             o.insert("basis".into(), l.analysis.basis.as_str().into());
-            o.insert("warnings".into(), super::warnings_json(&sol).into());
+            let mut warnings = super::warnings_json(&sol);
+            warnings.extend(r.warnings.iter().map(|w| w.to_string()));
+            o.insert("warnings".into(), warnings.into());
         }
         return emit(&format!("{v}\n"));
     }

@@ -26,6 +26,10 @@ use crate::model::{AeroField, Field};
 pub const DEFAULT_K_POINTS: usize = 400;
 /// |g| below this is neutral.
 const G_TOL: f64 = 1e-9;
+/// The k range ([`k_range`]): its ends relative to the modes, and its density.
+const K_HIGH: f64 = 20.0;
+const K_LOW: f64 = 0.01;
+const POINTS_PER_DECADE: f64 = 80.0;
 
 /// One k-method branch over the k grid; `None` where the eigenvalue has `Re Z ≤ 0` (no real
 /// frequency).
@@ -103,11 +107,40 @@ fn point(z: C64, k: f64, b_ref: f64) -> Option<(f64, f64, f64)> {
     }
 }
 
-/// Run the k-method on `k_points` reduced frequencies covering speeds up to `speed_max`.
+/// Run the k-method on at least `k_points` reduced frequencies spanning the range given by the
+/// modes ([`k_range`]) and report its lowest crossing at or below `speed_max`.
 pub fn k_method(
     modal: &ModalAero,
     speed_max: f64,
     k_points: usize,
+) -> Result<KMethod, FlutterError> {
+    k_method_around(modal, speed_max, k_points, None)
+}
+
+/// The reduced frequencies searched: from `K_HIGH · ω_max/ω_min` (where every branch is at a
+/// small fraction of the speed `ω_min b_ref` the modes set) down to `K_LOW · ω_min/ω_max` (a
+/// speed a hundred times `ω_max b_ref`), widened to a factor 4 either side of `anchor` (the
+/// p-k flutter point's k) when it lies outside. Nothing depends on the highest speed of the
+/// sweep.
+pub fn k_range(modal: &ModalAero, anchor: Option<f64>) -> (f64, f64) {
+    let w_lo = modal.omega.iter().cloned().fold(f64::MAX, f64::min);
+    let w_hi = modal.omega.iter().cloned().fold(0.0, f64::max);
+    let ratio = (w_hi / w_lo).max(1.0);
+    let (mut lo, mut hi) = (K_LOW / ratio, K_HIGH * ratio);
+    if let Some(k) = anchor.filter(|k| k.is_finite() && *k > 0.0) {
+        lo = lo.min(0.25 * k);
+        hi = hi.max(4.0 * k);
+    }
+    (lo, hi)
+}
+
+/// [`k_method`] with the range widened around `anchor`, the reduced frequency of the p-k
+/// flutter point if there is one.
+pub fn k_method_around(
+    modal: &ModalAero,
+    speed_max: f64,
+    k_points: usize,
+    anchor: Option<f64>,
 ) -> Result<KMethod, FlutterError> {
     let rigid = modal.rigid_count();
     if rigid > 0 {
@@ -130,11 +163,11 @@ pub fn k_method(
         s: modal.omega.iter().map(|w| 1.0 / w).collect(),
     };
     let b = modal.b_ref;
-    let w_lo = modal.omega.iter().cloned().fold(f64::MAX, f64::min);
-    let w_hi = modal.omega.iter().cloned().fold(0.0, f64::max);
-    let k_lo = 0.5 * w_lo * b / speed_max;
-    let k_hi = 100.0 * w_hi * b / speed_max;
-    let m = k_points.max(2);
+    let (k_lo, k_hi) = k_range(modal, anchor);
+    let decades = (k_hi / k_lo).log10();
+    let m = k_points
+        .max((POINTS_PER_DECADE * decades).ceil() as usize)
+        .max(2);
     let ks: Vec<f64> = (0..m)
         .map(|i| k_hi * (k_lo / k_hi).powf(i as f64 / (m - 1) as f64))
         .collect();

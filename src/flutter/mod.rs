@@ -40,8 +40,10 @@ use crate::solver::Solution;
 
 pub use divergence::{Divergence, divergence};
 pub use kmethod::{KBranch, KMethod, k_method};
-pub use pk::{Branch, FlutterPoint, PkResult, PkStats, p_k};
-pub use strips::ModalAero;
+pub use pk::{
+    Branch, FlutterPoint, Instability, InstabilityKind, PkResult, PkStats, PkWarning, p_k,
+};
+pub use strips::{ModalAero, ModeKind};
 pub use theodorsen::theodorsen;
 
 /// The name of the method that gives the branches and the flutter point, as reported.
@@ -79,7 +81,59 @@ pub enum FlutterError {
     /// A computed quantity came out non-finite (never passed on to callers).
     #[error("{what} is not a finite number")]
     NonFinite { what: &'static str },
+    /// The p-k march could not advance (its step shrank without end).
+    #[error("the p-k march could not advance beyond the speed {speed}")]
+    March { speed: f64 },
 }
+
+/// Something about a flutter analysis its reader must know (the command line prints each as
+/// a `warning:` line and lists it in the JSON's `warnings`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum FlutterWarning {
+    /// From the p-k solution itself.
+    Pk(PkWarning),
+    /// The p-k method and the k-method, which solve for the same neutral point, disagree
+    /// (by more than 1e-6 relative in speed, or one finds flutter and the other none).
+    MethodsDisagree {
+        p_k: Option<f64>,
+        k_method: Option<f64>,
+    },
+    /// The divergence of the p-k march and the static problem's disagree.
+    DivergenceDisagrees {
+        p_k: Option<f64>,
+        static_problem: f64,
+    },
+}
+
+impl std::fmt::Display for FlutterWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let speed = |v: &Option<f64>| match v {
+            Some(v) => crate::report::sig(*v, 7),
+            None => "none".to_string(),
+        };
+        match self {
+            FlutterWarning::Pk(w) => write!(f, "{w}"),
+            FlutterWarning::MethodsDisagree { p_k, k_method } => write!(
+                f,
+                "the p-k and k-method flutter speeds disagree: {} and {}",
+                speed(p_k),
+                speed(k_method)
+            ),
+            FlutterWarning::DivergenceDisagrees {
+                p_k,
+                static_problem,
+            } => write!(
+                f,
+                "the divergence speeds of the p-k march and of the static problem disagree: {} and {}",
+                speed(p_k),
+                crate::report::sig(*static_problem, 7)
+            ),
+        }
+    }
+}
+
+/// Relative difference above which two solutions of one neutral point disagree.
+pub const AGREEMENT: f64 = 1e-6;
 
 /// The k-method's cross-check of the flutter point (cantilever case).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -124,6 +178,12 @@ pub struct FlutterAnalysis {
     pub k_method: Option<KCheck>,
     /// Work counters and tracking diagnostics of the p-k sweep.
     pub stats: PkStats,
+    /// Every instability at or below `speed_max`, by speed: flutter, divergence and the
+    /// static instabilities of a free airplane (the first flutter one is also `flutter`).
+    pub instabilities: Vec<Instability>,
+    /// What the reader must know (printed by the command line on standard error).
+    #[serde(skip)]
+    pub warnings: Vec<FlutterWarning>,
 }
 
 /// What [`analyze_with`] computes beyond the p-k sweep, the flutter point and divergence.
@@ -166,14 +226,51 @@ pub fn analyze_with(
     } else {
         None
     };
+    let mut warnings: Vec<FlutterWarning> = pk
+        .warnings
+        .iter()
+        .cloned()
+        .map(FlutterWarning::Pk)
+        .collect();
     let k_method = if cantilever && options.k_method {
-        let km = k_method(&modal, modal.speed_max, kmethod::DEFAULT_K_POINTS)?;
+        let km = kmethod::k_method_around(
+            &modal,
+            modal.speed_max,
+            kmethod::DEFAULT_K_POINTS,
+            pk.flutter.map(|f| f.reduced_frequency),
+        )?;
+        let (a, b) = (pk.flutter.map(|f| f.speed), km.flutter.map(|f| f.speed));
+        let agree = match (a, b) {
+            (Some(a), Some(b)) => ((a - b) / a).abs() <= AGREEMENT,
+            (None, None) => true,
+            _ => false,
+        };
+        // A p-k flutter point unstable from rest is no neutral point the k-method can see.
+        if !agree && !pk.flutter.is_some_and(|f| f.unstable_from_rest) {
+            warnings.push(FlutterWarning::MethodsDisagree {
+                p_k: a,
+                k_method: b,
+            });
+        }
         Some(KCheck {
             flutter: km.flutter,
         })
     } else {
         None
     };
+    if let Some(d) = &divergence {
+        let marched = pk
+            .instabilities
+            .iter()
+            .find(|i| i.kind == InstabilityKind::Divergence)
+            .map(|i| i.speed);
+        if marched.is_none_or(|v| ((v - d.speed) / d.speed).abs() > AGREEMENT) {
+            warnings.push(FlutterWarning::DivergenceDisagrees {
+                p_k: marched,
+                static_problem: d.speed,
+            });
+        }
+    }
     let analysis = solution.analysis();
     Ok(FlutterAnalysis {
         model: model.name.clone(),
@@ -192,5 +289,7 @@ pub fn analyze_with(
         reference_semichord: modal.b_ref,
         k_method,
         stats: pk.stats,
+        instabilities: pk.instabilities,
+        warnings,
     })
 }

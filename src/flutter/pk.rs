@@ -1,90 +1,131 @@
-//! The p-k method (Hassig 1971) over a sweep of speeds, with the roots followed from speed to
-//! speed by eigenvector continuity, and the flutter point refined between grid speeds
-//! (`docs/method.md` §"p-k method").
+//! The p-k method (Hassig 1971): the roots of the p-k equation at one speed, their
+//! continuation in speed by an adaptive march, the output table sampled from that march, and
+//! every instability on it refined by a bracketing root finder (`docs/method.md` §"p-k
+//! method", §"Adaptive march", §"Instabilities").
 //!
 //! At speed `V` each branch is a root `p = σ + iω` of
 //!
 //! ```text
-//! p² x + p D(ω) x + E(ω) x = 0,    D = −A_I/ω,  E = K − A_R,  ω² A(k) = A_R + i A_I,
+//! p² x + p D(ω) x + E(ω) x = 0,    D = −A_I/ω,  E = K(1 + ig) − A_R,  ω² A(k) = A_R + i A_I,
 //! ```
 //!
 //! with `k = ω b_ref / V` taken from the root's own frequency: the p-k consistency
-//! condition. It is solved for `(p, x)` together by Newton's method on the bordered system
-//! `[F(p) F'(p)x; cᴴ 0]`, re-evaluating `A(k)` at the current `ω = Im p` on every step, so the
-//! frequency iteration of Hassig's method and the eigenvalue solve converge together (a few
-//! steps when the start is the previous speed's root, extrapolated). A root with zero frequency
-//! is real; it is solved with the quasi-steady (k → 0, C = 1) matrices, where nothing is divided
-//! by ω.
+//! condition (`g` the structural damping of each mode, 0 unless the model gives one). It is
+//! solved for `(p, x)` together by Newton's method on the bordered system
+//! `[F(p) F'(p)x; cᴴ 0]`, re-evaluating `A(k)` at the current `ω = Im p` on every step. A root
+//! with zero frequency is real; it is solved with the quasi-steady (k → 0, C = 1) matrices,
+//! where nothing is divided by ω. The free airplane's altitude and flight-path roots form a
+//! defective double root at exactly zero; it is recognised as such (the quasi-steady
+//! stiffness is singular) and reported as exactly 0.
 //!
-//! Tracking. The branches are marched from rest (the wind-off modes) in speed steps of at most
-//! `V_max/200`, whatever the output grid, so a coarse grid reports the same branches. After
-//! all branches are solved at a new speed, the step is accepted only if the eigenvectors
-//! continue the previous speed's: the optimal one-to-one assignment of the new roots to the old
-//! ones by the modal assurance criterion (MAC) must be the identity, each MAC at least ½, and no
-//! two branches may have landed on the same root. Otherwise the roots are re-assigned from the
-//! full set of eigenvalues of the state-space matrix `[0 I; −E −D]` at each branch's frequency
-//! (the same MAC assignment, one-to-one), solved again, and, if that still fails the check, the
-//! speed step is halved (up to 32 sub-steps). Frequencies are never used to match roots to
-//! branches.
+//! The march. The branches start at `V → 0⁺` from the modes of the wing in still air (the
+//! wind-off modes with the air's apparent mass, each named by the wind-off mode it matches
+//! best) and are continued in speed steps chosen by the physics alone: a step is accepted
+//! when every root moved by less than a quarter of its size, its eigenvector kept a MAC of at
+//! least 0.9 with its own one step before (and the optimal MAC assignment of new roots to old
+//! ones is the identity), and the quadratic predictor missed the converged root by less than
+//! 5 %; otherwise it is halved. The next step grows toward a predictor error of 0.2 %, by at
+//! most ×2 and to at most 1.5 times the speed. Neither `speed_max` nor `speed_points` enters
+//! the step: the march below a speed is the same whatever the sweep, so the branches and
+//! their crossings are too, and the number of steps grows only with the logarithm of
+//! `speed_max`. The output grid is sampled afterwards from the march (Newton from the
+//! interpolated roots, or a short march from the state below where that fails).
 //!
-//! Heavily damped, low-frequency roots (a free airplane's short period, a wing branch on its way
-//! to divergence) can lose their p-k fixed point altogether on the way to the real axis: the
-//! method approximates the true damping only for lightly damped roots. Such a branch is then
-//! given the matching root of the quasi-steady (k → 0) problem and flagged as not converged
-//! ([`Branch::converged`]) until it has a consistent root again. The free airplane's altitude
-//! and flight-path roots form a defective double root at exactly zero; it is recognised as such
-//! (the quasi-steady stiffness is singular) and reported as exactly 0.
+//! Heavily damped, low-frequency roots (a free airplane's short period, a wing branch on its
+//! way to divergence) can lose their p-k fixed point altogether on the way to the real axis:
+//! the method approximates the true damping only for lightly damped roots. Such a branch is
+//! then given the matching root of the quasi-steady (k → 0) problem and flagged as not
+//! converged ([`Branch::converged`]) until it has a consistent root again. A branch on the
+//! real axis stands for a pair of real roots and follows the less stable one; after every step
+//! in which a real root exists, each real root in the right half plane is checked to be on a
+//! branch (the real branch whose eigenvector it matches best takes it otherwise), so no static
+//! instability falls out of view.
 //!
-//! Flutter point: the lowest speed at which an oscillating branch's σ crosses zero from
-//! negative to positive, found between grid speeds by the Illinois (modified regula falsi)
-//! iteration on σ(V) of that branch. A crossing of a real (zero-frequency) root is a static
-//! instability, not flutter, and is not reported as one; in the free cases a rigid-body branch
-//! that stays at σ = 0 (free heave or roll) is neutral, not unstable.
+//! Instabilities: every sign change of every branch's σ along the march is refined by Brent's
+//! method on σ(V) of that branch to 1e-12 relative in speed ([`crate::roots::brent_bracketed`]).
+//! An oscillating branch that goes unstable is flutter; a real root that does is divergence (an
+//! elastic branch) or a static instability (a rigid-body branch: the pitch divergence of an
+//! airplane whose mass centre lies aft of its aerodynamic centre). A branch already unstable at
+//! the first speed of the march is followed toward zero speed; if it is unstable there too it
+//! is reported as unstable from rest. A branch that is damped again further on says where.
 
-use nalgebra::Complex;
+use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
 
 use super::FlutterError;
-use super::strips::ModalAero;
-use super::track::{C64, CMatrix, CVector, assign, eigenvalues_real, mac, null_vector, solve};
+use super::strips::{ModalAero, ModeKind};
+use super::track::{
+    C64, CMatrix, CVector, assign, eigenvalues_complex, eigenvalues_real, mac, null_vector, solve,
+};
+use crate::report::sig;
+use crate::roots::{self, Stop};
 use crate::units;
 
 /// An oscillatory root whose frequency falls below this fraction of the frequency scale is a
 /// real root.
 const OMEGA_MIN: f64 = 1e-7;
 /// Newton converges when the root moves less than this fraction of the frequency scale: on the
-/// speed grid, and (tighter) while refining the flutter point.
+/// march, and (tighter) while refining a crossing.
 const GRID_TOL: f64 = 1e-9;
 const REFINE_TOL: f64 = 1e-12;
 const NEWTON_MAX_ITERATIONS: usize = 60;
 /// A real root predicted within this fraction of the frequency scale of zero is first tested
 /// for being exactly zero.
 const ZERO_ROOT: f64 = 1e-6;
-/// Lowest MAC between a branch's eigenvector and its own at the previous speed.
+/// Lowest MAC between a branch's eigenvector and its own at the previous speed for the
+/// one-to-one assignment of a step.
 const MAC_FLOOR: f64 = 0.5;
-/// Step halvings before a step is accepted unverified.
-const MAX_DEPTH: usize = 5;
-/// The marching step is at most the highest speed over this (finer when the grid is finer).
-const MIN_STEPS: usize = 200;
+/// Lowest MAC of a converged branch with itself over one accepted step.
+const MAC_STEP: f64 = 0.9;
+/// Largest move of a root in one step, as a fraction of its size (or of the frequency floor).
+const DP_MAX: f64 = 0.25;
+/// The predictor error the step size aims at, and the one at which a step is halved.
+const ERR_TARGET: f64 = 2e-3;
+const ERR_REJECT: f64 = 0.05;
+/// The first speed of the march puts the lowest elastic mode at this reduced frequency.
+const K_START: f64 = 1e3;
+/// A step is at most this multiple of the speed it starts from.
+const MAX_RELATIVE_STEP: f64 = 1.5;
+/// Halvings of one step before it is accepted unverified.
+const MAX_HALVINGS: usize = 40;
+/// Steps of one march before it gives up (never reached in practice: the step only shrinks
+/// where the roots change fast, and grows back by ×2).
+const MAX_STEPS: usize = 100_000;
 /// |σ| below this fraction of the frequency scale is neutral (neither stable nor unstable).
 const SIGMA_TOL: f64 = 1e-9;
+/// Crossings are refined to this relative tolerance in speed.
+const SPEED_TOL: f64 = 1e-12;
+/// A branch unstable at the first speed is followed this many decades further down.
+const REST_DECADES: i32 = 3;
+/// The frequency floor of relative sizes: this fraction of the lowest elastic frequency.
+const FLOOR: f64 = 0.05;
 
 /// One root of the p-k problem with its eigenvector (modal coordinates, unit norm).
 #[derive(Debug, Clone)]
-struct Root {
-    p: C64,
-    x: CVector,
-    real: bool,
+pub(crate) struct Root {
+    pub(crate) p: C64,
+    pub(crate) x: CVector,
+    pub(crate) real: bool,
     /// A consistent p-k root (Newton converged); `false` for the quasi-steady estimate of a
     /// branch that has none at this speed.
-    converged: bool,
+    pub(crate) converged: bool,
+}
+
+/// The roots of every branch at one speed of the march.
+#[derive(Debug, Clone)]
+pub(crate) struct State {
+    pub(crate) v: f64,
+    pub(crate) roots: Vec<Root>,
+    /// Branches that were moved onto an unstable real root no branch followed.
+    reseated: Vec<bool>,
 }
 
 /// One p-k branch over the speed sweep. Serialized as in `wingmodes flutter --json`:
-/// `branch`, `frequency_hz`, `sigma`, `damping`, `converged`, `rigid`, `wind_off_hz`.
+/// `branch`, `frequency_hz`, `sigma`, `damping`, `converged`, `rigid`, `wind_off_hz`, then
+/// `name`, `mode` and `structural_damping`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Branch {
-    /// The branch's name: the wind-off mode it starts from (`Mode::n`, 1-based, the mode
+    /// The branch's number: the wind-off mode it starts from (`Mode::n`, 1-based, the mode
     /// numbers of `wingmodes solve`).
     pub branch: usize,
     /// Frequency at each speed, Hz (0 where the root is real).
@@ -100,6 +141,13 @@ pub struct Branch {
     pub rigid: bool,
     /// The wind-off frequency of its mode, Hz (0 for a rigid-body mode).
     pub wind_off_hz: f64,
+    /// The branch's name, kept along the march: its number, what its mode is and its
+    /// wind-off frequency (`2 T 15.25 Hz`, `1 heave`).
+    pub name: String,
+    /// What its wind-off mode is.
+    pub mode: ModeKind,
+    /// The structural damping `g` of its mode (0 for a rigid-body mode).
+    pub structural_damping: f64,
     /// The same, rad/s.
     #[serde(skip)]
     pub wind_off_omega: f64,
@@ -108,38 +156,52 @@ pub struct Branch {
     pub omega: Vec<f64>,
 }
 
+/// The name of the branch of retained mode `index`: `2 T 15.25 Hz`, `1 heave`.
+pub fn branch_name(modal: &ModalAero, index: usize) -> String {
+    let kind = modal.kinds[index];
+    let n = modal.mode_numbers[index];
+    if kind.is_rigid() {
+        format!("{n} {}", kind.short())
+    } else {
+        format!(
+            "{n} {} {} Hz",
+            kind.short(),
+            sig(units::hz(modal.omega[index]), 4)
+        )
+    }
+}
+
 impl Branch {
-    /// The branch of wind-off mode `mode` from its roots: frequency ω (0 for a real root) and
-    /// σ at each speed, and whether each is a consistent p-k root.
-    fn new(
-        mode: usize,
-        wind_off_omega: f64,
-        rigid: bool,
-        omega: Vec<f64>,
-        sigma: Vec<f64>,
-        converged: Vec<bool>,
-    ) -> Branch {
+    fn new(modal: &ModalAero, index: usize, states: &[Vec<Root>]) -> Branch {
+        let omega: Vec<f64> = states
+            .iter()
+            .map(|s| if s[index].real { 0.0 } else { s[index].p.im })
+            .collect();
+        let sigma: Vec<f64> = states.iter().map(|s| s[index].p.re).collect();
         let damping = omega
             .iter()
             .zip(&sigma)
             .map(|(&w, &s)| (w > 0.0).then(|| 2.0 * s / w))
             .collect();
         Branch {
-            branch: mode,
+            branch: modal.mode_numbers[index],
             frequency_hz: omega.iter().map(|&w| units::hz(w)).collect(),
             sigma,
             damping,
-            converged,
-            rigid,
-            wind_off_hz: units::hz(wind_off_omega),
-            wind_off_omega,
+            converged: states.iter().map(|s| s[index].converged).collect(),
+            rigid: modal.rigid[index],
+            wind_off_hz: units::hz(modal.omega[index]),
+            name: branch_name(modal, index),
+            mode: modal.kinds[index],
+            structural_damping: modal.structural_damping[index],
+            wind_off_omega: modal.omega[index],
             omega,
         }
     }
 }
 
 /// The flutter point. Serialized as in `wingmodes flutter --json`: `speed`, `omega_rad_s`,
-/// `frequency_hz`, `reduced_frequency`, `branch`.
+/// `frequency_hz`, `reduced_frequency`, `branch`, then `unstable_from_rest`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FlutterPoint {
     pub speed: f64,
@@ -149,8 +211,11 @@ pub struct FlutterPoint {
     pub frequency_hz: f64,
     /// `k = ω b_ref / V`.
     pub reduced_frequency: f64,
-    /// The branch it comes from, by name: its wind-off mode (`Mode::n`, 1-based).
+    /// The branch it comes from, by number: its wind-off mode (`Mode::n`, 1-based).
     pub branch: usize,
+    /// The branch is unstable at every speed down to `speed`, the lowest one examined: it is
+    /// unstable from rest, and `speed` is not a crossing.
+    pub unstable_from_rest: bool,
     /// The position of that branch in [`PkResult::branches`] (0-based).
     #[serde(skip)]
     pub index: usize,
@@ -168,13 +233,113 @@ impl FlutterPoint {
             frequency_hz: units::hz(omega),
             reduced_frequency: omega * modal.b_ref / speed,
             branch: modal.mode_numbers[index],
+            unstable_from_rest: false,
             index,
             wind_off_omega: modal.omega[index],
         }
     }
 }
 
-/// Work counters of a p-k sweep.
+/// What goes unstable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InstabilityKind {
+    /// An oscillating root crosses into the right half plane.
+    Flutter,
+    /// A real root of an elastic branch does: the wing diverges.
+    Divergence,
+    /// A real root of a rigid-body branch does: the free airplane is statically unstable
+    /// (in pitch, or in roll).
+    Static,
+}
+
+impl InstabilityKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            InstabilityKind::Flutter => "flutter",
+            InstabilityKind::Divergence => "divergence",
+            InstabilityKind::Static => "static",
+        }
+    }
+}
+
+/// One instability found on the p-k branches. Serialized as in `wingmodes flutter --json`
+/// (`instabilities`): `kind`, `speed`, `omega_rad_s`, `branch`, then `branch_name`, `mode`,
+/// `frequency_hz`, `reduced_frequency` (null for a real root), `dynamic_pressure`,
+/// `unstable_from_rest`, `stable_again`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Instability {
+    pub kind: InstabilityKind,
+    /// Where the branch's σ crosses zero from below (refined), or, unstable from rest, the
+    /// lowest speed examined.
+    pub speed: f64,
+    #[serde(rename = "omega_rad_s")]
+    pub omega: f64,
+    pub branch: usize,
+    pub branch_name: String,
+    pub mode: ModeKind,
+    pub frequency_hz: f64,
+    /// `k = ω b_ref / V` (None for a real root).
+    pub reduced_frequency: Option<f64>,
+    /// `½ρV²` at `speed`.
+    pub dynamic_pressure: f64,
+    pub unstable_from_rest: bool,
+    /// Where the branch is damped again, if it is below the highest speed.
+    pub stable_again: Option<f64>,
+    /// The position of the branch in [`PkResult::branches`].
+    #[serde(skip)]
+    pub index: usize,
+}
+
+impl Instability {
+    /// The flutter point of a flutter instability.
+    pub fn point(&self, modal: &ModalAero) -> FlutterPoint {
+        FlutterPoint {
+            unstable_from_rest: self.unstable_from_rest,
+            ..FlutterPoint::new(modal, self.index, self.speed, self.omega)
+        }
+    }
+}
+
+/// What the p-k solution says about itself that its reader must know.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PkWarning {
+    /// Refining the crossing of one branch landed on a root that correlates better with
+    /// another branch's.
+    BranchChanged {
+        branch: usize,
+        to: usize,
+        speed: f64,
+    },
+    /// A refinement stopped before its tolerance (the root was lost); the crossing is
+    /// interpolated.
+    RefinementIncomplete { branch: usize, speed: f64 },
+    /// Steps accepted although the continuity check still failed after every halving.
+    Unverified { steps: usize },
+}
+
+impl std::fmt::Display for PkWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PkWarning::BranchChanged { branch, to, speed } => write!(
+                f,
+                "p-k: refining the crossing of branch {branch} at {} landed on a root closer to branch {to}",
+                sig(*speed, 7)
+            ),
+            PkWarning::RefinementIncomplete { branch, speed } => write!(
+                f,
+                "p-k: the crossing of branch {branch} near {} could not be refined to tolerance (interpolated)",
+                sig(*speed, 7)
+            ),
+            PkWarning::Unverified { steps } => write!(
+                f,
+                "p-k: {steps} speed step(s) accepted without eigenvector continuity (branches may have swapped there)"
+            ),
+        }
+    }
+}
+
+/// Work counters and tracking diagnostics of a p-k solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub struct PkStats {
     /// Newton steps in all (each one `A(k)` evaluation and one bordered solve).
@@ -184,53 +349,168 @@ pub struct PkStats {
     /// Speed steps halved.
     pub halvings: usize,
     /// Steps accepted although the continuity check still failed after all halvings (0 in a
-    /// clean sweep; the branches may have swapped there).
+    /// clean march; the branches may have swapped there).
     pub unverified: usize,
     /// Branch values that are quasi-steady estimates, not consistent roots (see
     /// [`Branch::converged`]).
     pub unconverged: usize,
+    /// Accepted steps of the march.
+    pub march_steps: usize,
+    /// Output speeds solved from the march directly, and by a short march of their own.
+    pub samples_direct: usize,
+    pub samples_marched: usize,
+    /// Crossings refined, and the evaluations of σ they took.
+    pub refinements: usize,
+    pub refinement_evaluations: usize,
+    /// Branches moved onto an unstable real root that no branch followed.
+    pub reseated: usize,
 }
 
-/// The p-k sweep.
+/// The p-k solution.
 #[derive(Debug, Clone)]
 pub struct PkResult {
     pub speeds: Vec<f64>,
     /// One per retained mode, in the order of [`ModalAero::modes`].
     pub branches: Vec<Branch>,
+    /// The lowest-speed flutter instability.
     pub flutter: Option<FlutterPoint>,
+    /// Every instability at or below the highest speed, by speed.
+    pub instabilities: Vec<Instability>,
     /// The reference semichord of the reduced frequencies.
     pub b_ref: f64,
     pub stats: PkStats,
+    pub warnings: Vec<PkWarning>,
 }
 
-struct Solver<'a> {
+/// The outcome of one attempted step.
+enum Step {
+    /// Accepted, with its predictor error and its largest move as a fraction of the largest
+    /// allowed.
+    Accept(Vec<Root>, f64, f64),
+    /// Rejected; the roots found, if any, for a forced acceptance.
+    Reject(Option<Vec<Root>>),
+}
+
+pub(crate) struct Solver<'a> {
     modal: &'a ModalAero,
     scale: f64,
     omega_min: f64,
     tol: f64,
+    /// The frequency floor of relative sizes.
+    floor: f64,
+    /// `g_j ω_j²`: the imaginary part of the structural stiffness of each mode.
+    g: Vec<f64>,
+    damped: bool,
     stats: PkStats,
+    warnings: Vec<PkWarning>,
     // Workspace of the Newton iteration.
-    d: nalgebra::DMatrix<f64>,
-    e: nalgebra::DMatrix<f64>,
+    d: DMatrix<f64>,
+    e: DMatrix<f64>,
     j: CMatrix,
     r: CVector,
 }
 
 impl<'a> Solver<'a> {
-    fn new(modal: &'a ModalAero) -> Solver<'a> {
+    pub(crate) fn new(modal: &'a ModalAero) -> Solver<'a> {
         let scale = modal.omega_scale();
         let n = modal.n();
+        let lowest = modal
+            .omega
+            .iter()
+            .zip(&modal.rigid)
+            .filter(|(_, r)| !**r)
+            .map(|(w, _)| *w)
+            .fold(f64::INFINITY, f64::min);
+        let lowest = if lowest.is_finite() && lowest > 0.0 {
+            lowest
+        } else {
+            scale
+        };
+        let g: Vec<f64> = (0..n)
+            .map(|i| modal.structural_damping[i] * modal.omega[i] * modal.omega[i])
+            .collect();
         Solver {
             modal,
             scale,
             omega_min: OMEGA_MIN * scale,
             tol: GRID_TOL * scale,
+            floor: FLOOR * lowest,
+            damped: g.iter().any(|&x| x != 0.0),
+            g,
             stats: PkStats::default(),
-            d: nalgebra::DMatrix::zeros(n, n),
-            e: nalgebra::DMatrix::zeros(n, n),
+            warnings: Vec::new(),
+            d: DMatrix::zeros(n, n),
+            e: DMatrix::zeros(n, n),
             j: CMatrix::zeros(n + 1, n + 1),
             r: CVector::zeros(n + 1),
         }
+    }
+
+    /// The first speed of the march: the lowest elastic mode at reduced frequency
+    /// [`K_START`].
+    fn first_speed(&self) -> f64 {
+        self.floor / FLOOR * self.modal.b_ref / K_START
+    }
+
+    /// The roots as `V → 0⁺`: the circulatory forces vanish with V and the air's apparent
+    /// mass stays, so the elastic branches start from the modes of `K x = ω² (I + ρN₀) x`,
+    /// each given to the wind-off mode it matches best (optimal MAC assignment); the rigid
+    /// ones from zero, along their own modes. In vacuum these are the wind-off modes exactly.
+    fn rest(&self) -> Vec<Root> {
+        let modal = self.modal;
+        let n = modal.n();
+        let unit = |b: usize| CVector::from_fn(n, |i, _| C64::new(f64::from(i == b), 0.0));
+        let wind_off = |b: usize| {
+            let real = modal.rigid[b] || modal.omega[b] <= self.omega_min;
+            Root {
+                p: if real {
+                    C64::new(0.0, 0.0)
+                } else {
+                    Complex::new(0.0, modal.omega[b])
+                },
+                x: unit(b),
+                real,
+                converged: true,
+            }
+        };
+        let mut rest: Vec<Root> = (0..n).map(wind_off).collect();
+        let Some(air) = modal.still_air_modes() else {
+            return rest;
+        };
+        let elastic: Vec<usize> = (0..n).filter(|&b| !rest[b].real).collect();
+        // The rigid-body modes keep zero frequency in still air: the elastic modes are the
+        // highest ones.
+        let mut air = air;
+        air.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let found: Vec<(f64, CVector)> = air
+            .into_iter()
+            .take(elastic.len())
+            .map(|(w, x)| (w, x.map(|v| C64::new(v, 0.0))))
+            .collect();
+        if found.len() < elastic.len() || found.iter().any(|(w, _)| *w <= self.omega_min) {
+            return rest;
+        }
+        let cost: Vec<Vec<f64>> = elastic
+            .iter()
+            .map(|&b| {
+                found
+                    .iter()
+                    .map(|(_, x)| 1.0 - mac(&rest[b].x, x))
+                    .collect()
+            })
+            .collect();
+        for (i, c) in assign(&cost).into_iter().enumerate() {
+            let (w, x) = &found[c];
+            let b = elastic[i];
+            let norm = x.norm();
+            rest[b] = Root {
+                p: C64::new(0.0, *w),
+                x: x / C64::new(norm, 0.0),
+                real: false,
+                converged: true,
+            };
+        }
+        rest
     }
 
     /// Newton's method for one root at speed `v` from `start`; `None` when it does not
@@ -288,6 +568,10 @@ impl<'a> Solver<'a> {
                     j[(row, col)] = p * d[(row, col)] + e[(row, col)];
                 }
                 j[(col, col)] += p2;
+                if !real {
+                    // The structural damping: K(1 + ig) on an oscillating root.
+                    j[(col, col)] += C64::new(0.0, self.g[col]);
+                }
             }
             for row in 0..n {
                 let mut fx = C64::new(0.0, 0.0);
@@ -338,22 +622,52 @@ impl<'a> Solver<'a> {
         None
     }
 
+    /// `p² I + p D + E` at the matrices `d`, `e`, with the structural damping unless
+    /// `undamped`.
+    fn pencil(&self, d: &DMatrix<f64>, e: &DMatrix<f64>, p: C64, undamped: bool) -> CMatrix {
+        let n = self.modal.n();
+        CMatrix::from_fn(n, n, |i, j| {
+            let mut z = p * d[(i, j)] + e[(i, j)];
+            if i == j {
+                z += p * p;
+                if !undamped {
+                    z += C64::new(0.0, self.g[i]);
+                }
+            }
+            z
+        })
+    }
+
     /// Every root with Im p ≥ 0 of the state-space matrix at speed `v` with the aerodynamics
     /// taken at frequency `omega`, each with its eigenvector.
     fn candidates(&self, v: f64, omega: f64) -> Result<Vec<Root>, FlutterError> {
         let n = self.modal.n();
         let s = self.scale;
         let (d, e) = self.modal.pk_matrices(v, omega);
+        let damped = self.damped && omega > 0.0;
         // p = s·p̂: [0 I; −E/s² −D/s] keeps the entries of order one.
-        let mut a = nalgebra::DMatrix::zeros(2 * n, 2 * n);
-        for i in 0..n {
-            a[(i, n + i)] = 1.0;
-            for j in 0..n {
-                a[(n + i, j)] = -e[(i, j)] / (s * s);
-                a[(n + i, n + j)] = -d[(i, j)] / s;
+        let eig = if damped {
+            let mut a = CMatrix::zeros(2 * n, 2 * n);
+            for i in 0..n {
+                a[(i, n + i)] = C64::new(1.0, 0.0);
+                for j in 0..n {
+                    let g = if i == j { self.g[i] } else { 0.0 };
+                    a[(n + i, j)] = -C64::new(e[(i, j)], g) / (s * s);
+                    a[(n + i, n + j)] = C64::new(-d[(i, j)] / s, 0.0);
+                }
             }
-        }
-        let eig = eigenvalues_real(a, "p-k state-space matrix")?;
+            eigenvalues_complex(a, "p-k state-space matrix")?
+        } else {
+            let mut a = DMatrix::zeros(2 * n, 2 * n);
+            for i in 0..n {
+                a[(i, n + i)] = 1.0;
+                for j in 0..n {
+                    a[(n + i, j)] = -e[(i, j)] / (s * s);
+                    a[(n + i, n + j)] = -d[(i, j)] / s;
+                }
+            }
+            eigenvalues_real(a, "p-k state-space matrix")?
+        };
         let mut out = Vec::new();
         for l in eig {
             let mut p = l * s;
@@ -362,12 +676,14 @@ impl<'a> Solver<'a> {
             }
             let real = p.im.abs() <= self.omega_min;
             if real {
+                if damped {
+                    // Structural damping acts on oscillating roots only: a real root is a
+                    // root of the undamped quasi-steady problem, found there.
+                    continue;
+                }
                 p.im = 0.0;
             }
-            let f = CMatrix::from_fn(n, n, |i, j| {
-                let diag = if i == j { p * p } else { C64::new(0.0, 0.0) };
-                diag + p * d[(i, j)] + e[(i, j)]
-            });
+            let f = self.pencil(&d, &e, p, !damped);
             let x = null_vector(&f).ok_or(FlutterError::NonFinite {
                 what: "a p-k eigenvector",
             })?;
@@ -377,6 +693,9 @@ impl<'a> Solver<'a> {
                 real,
                 converged: false,
             });
+        }
+        if damped {
+            out.extend(self.candidates(v, 0.0)?.into_iter().filter(|r| r.real));
         }
         Ok(out)
     }
@@ -399,27 +718,39 @@ impl<'a> Solver<'a> {
         v: f64,
         prev: &[Root],
         pred: &[Root],
+        keep: Vec<Option<Root>>,
     ) -> Result<Vec<Root>, FlutterError> {
         self.stats.reassignments += 1;
         let n = prev.len();
-        let mut out: Vec<Option<Root>> = Vec::with_capacity(n);
-        for b in 0..n {
+        let kept: Vec<bool> = keep.iter().map(Option::is_some).collect();
+        let mut out: Vec<Option<Root>> = keep;
+        let open: Vec<usize> = (0..n).filter(|&b| !kept[b]).collect();
+        for &b in &open {
             let omega = if pred[b].real { 0.0 } else { pred[b].p.im };
-            let cands = self.candidates(v, omega)?;
-            let cost: Vec<Vec<f64>> = prev
+            // The roots no kept branch holds, assigned to the branches without one.
+            let cands: Vec<Root> = self
+                .candidates(v, omega)?
+                .into_iter()
+                .filter(|c| !out.iter().flatten().any(|r| self.same(r, c)))
+                .collect();
+            if cands.len() < open.len() {
+                continue;
+            }
+            let cost: Vec<Vec<f64>> = open
                 .iter()
-                .map(|r| cands.iter().map(|c| 1.0 - mac(&r.x, &c.x)).collect())
+                .map(|&r| cands.iter().map(|c| 1.0 - mac(&prev[r].x, &c.x)).collect())
                 .collect();
             let a = assign(&cost);
-            let mut pick = a[b];
+            let row = open.iter().position(|&r| r == b).unwrap_or(0);
+            let mut pick = a[row];
             if cands[pick].real {
                 // Of two real roots with nearly the same eigenvector (the pair a branch splits
                 // into at zero frequency), follow the less stable one.
-                let best = 1.0 - cost[b][pick];
+                let best = 1.0 - cost[row][pick];
                 for (c, cand) in cands.iter().enumerate() {
                     if cand.real
                         && !a.contains(&c)
-                        && 1.0 - cost[b][c] >= 0.9 * best
+                        && 1.0 - cost[row][c] >= 0.9 * best
                         && cand.p.re > cands[pick].p.re
                     {
                         pick = c;
@@ -432,15 +763,17 @@ impl<'a> Solver<'a> {
             let polished = self
                 .newton(v, &cands[pick])
                 .filter(|r| r.real == prev[b].real || mac(&prev[b].x, &r.x) >= MAC_FLOOR);
-            out.push(polished);
+            out[b] = polished;
         }
-        // One root, one branch.
+        // One root, one branch: a kept root stays; otherwise the better continuation does.
         for a in 0..n {
             for b in a + 1..n {
                 if let (Some(ra), Some(rb)) = (&out[a], &out[b])
                     && self.same(ra, rb)
                 {
-                    if mac(&prev[a].x, &ra.x) >= mac(&prev[b].x, &rb.x) {
+                    let a_wins =
+                        kept[a] || (!kept[b] && mac(&prev[a].x, &ra.x) >= mac(&prev[b].x, &rb.x));
+                    if a_wins {
                         out[b] = None;
                     } else {
                         out[a] = None;
@@ -484,10 +817,11 @@ impl<'a> Solver<'a> {
         Ok(out.into_iter().flatten().collect())
     }
 
-    /// Whether `new` continues `prev` (see the module documentation). Unconverged estimates are
-    /// exempt from the correlation check (they have no consistent root to continue), and so, from
-    /// rest (`v0 = 0`), are the rigid-body modes: a degenerate set at zero frequency whose basis
-    /// is arbitrary.
+    /// Whether `new` continues `prev`: finite, one root per branch, and the optimal MAC
+    /// assignment of the converged roots to the previous ones the identity with every MAC at
+    /// least ½. Unconverged estimates are exempt (they have no consistent root to continue),
+    /// and so, from rest, are the rigid-body modes: a degenerate set at zero frequency whose
+    /// basis is arbitrary.
     fn continues(&self, prev: &[Root], new: &[Root], from_rest: bool) -> bool {
         let n = prev.len();
         if new.len() != n {
@@ -521,86 +855,562 @@ impl<'a> Solver<'a> {
                 .all(|(i, row)| 1.0 - row[i] >= MAC_FLOOR)
     }
 
-    /// Advance all branches from `prev` at `v0` to `v1`, starting Newton from `pred`.
-    fn advance(
-        &mut self,
-        v0: f64,
-        v1: f64,
-        prev: &[Root],
-        pred: &[Root],
-        depth: usize,
-    ) -> Result<Vec<Root>, FlutterError> {
-        let from_rest = v0 == 0.0;
-        let fast: Option<Vec<Root>> = pred.iter().map(|r| self.newton(v1, r)).collect();
-        if let Some(new) = fast
-            && self.continues(prev, &new, from_rest)
-        {
-            return Ok(new);
-        }
-        let new = self.reassign(v1, prev, pred)?;
-        if self.continues(prev, &new, from_rest) {
-            return Ok(new);
-        }
-        if depth < MAX_DEPTH {
-            self.stats.halvings += 1;
-            let vm = 0.5 * (v0 + v1);
-            let mid = self.advance(v0, vm, prev, prev, depth + 1)?;
-            return self.advance(vm, v1, &mid, &mid, depth + 1);
-        }
-        // Give up verifying this step: the branches whose continuity fails are kept but marked
-        // as estimates.
-        self.stats.unverified += 1;
-        let mut new = new;
-        for (b, r) in new.iter_mut().enumerate() {
-            if mac(&prev[b].x, &r.x) < MAC_FLOOR {
-                r.converged = false;
-            }
-        }
-        Ok(new)
+    /// The size a root's move is measured against.
+    fn size(&self, a: &Root, b: &Root) -> f64 {
+        a.p.norm().max(b.p.norm()).max(self.floor)
     }
 
-    /// σ(V) = 0 on `branch` between a stable state at `va` and an unstable one at `vb`.
-    fn refine(&mut self, branch: usize, va: f64, ra: &Root, vb: f64, rb: &Root) -> FlutterPoint {
-        let (mut a, mut fa, mut sa) = (va, ra.p.re, ra.clone());
-        let (mut b, mut fb, mut sb) = (vb, rb.p.re, rb.clone());
-        for _ in 0..100 {
-            let mut c = b - fb * (b - a) / (fb - fa);
-            let (lo, hi) = (a.min(b), a.max(b));
-            if !(c > lo && c < hi) {
-                c = 0.5 * (a + b);
+    /// One step from the last state of `hist` to `v1`: accepted with its predictor error, or
+    /// rejected (with the roots found, for a forced acceptance).
+    fn try_step(&mut self, hist: &[&State], v1: f64) -> Result<Step, FlutterError> {
+        let last = &hist[hist.len() - 1];
+        let (v0, prev) = (last.v, last.roots.as_slice());
+        let from_rest = v0 == 0.0;
+        // No extrapolation from rest: at V → 0 the roots tend to those of still air.
+        let pred = if from_rest || hist.len() < 2 {
+            prev.to_vec()
+        } else {
+            let from = hist.len().saturating_sub(3);
+            let h: Vec<(f64, &[Root])> = hist[from..]
+                .iter()
+                .map(|s| (s.v, s.roots.as_slice()))
+                .collect();
+            predict(&h, v1, self.omega_min)
+        };
+        // Newton from the prediction; a branch keeps its root if it continues its own (a MAC of
+        // at least 0.9, or ½ for a branch coming from an unconverged estimate) and no other
+        // branch holds it. Only the others are re-assigned.
+        let n = prev.len();
+        let mut keep: Vec<Option<Root>> = (0..n)
+            .map(|b| {
+                let floor = if prev[b].converged && !(from_rest && self.modal.rigid[b]) {
+                    MAC_STEP
+                } else {
+                    MAC_FLOOR
+                };
+                self.newton(v1, &pred[b])
+                    .filter(|r| mac(&prev[b].x, &r.x) >= floor)
+            })
+            .collect();
+        // Two branches on one root: it stays with the one it is nearer the prediction of.
+        for a in 0..n {
+            for b in a + 1..n {
+                if let (Some(ra), Some(rb)) = (&keep[a], &keep[b])
+                    && self.same(ra, rb)
+                {
+                    let miss =
+                        |i: usize, r: &Root| (r.p - pred[i].p).norm() / self.size(&prev[i], r);
+                    if miss(a, ra) <= miss(b, rb) {
+                        keep[b] = None;
+                    } else {
+                        keep[a] = None;
+                    }
+                }
             }
-            let t = (c - a) / (b - a);
-            let start = interpolate(&sa, &sb, t);
-            let tol = REFINE_TOL * self.scale;
-            let root = self
-                .newton_to(c, &start, tol)
-                .or_else(|| self.newton_to(c, &sa, tol))
-                .or_else(|| self.newton_to(c, &sb, tol));
-            let Some(rc) = root.filter(|r| !r.real) else {
+        }
+        let new: Vec<Root> = if keep.iter().all(Option::is_some) {
+            keep.into_iter().flatten().collect()
+        } else {
+            self.reassign(v1, prev, &pred, keep)?
+        };
+        if !self.continues(prev, &new, from_rest) {
+            return Ok(Step::Reject(Some(new)));
+        }
+        let mut err = 0.0f64;
+        let mut moved = 0.0f64;
+        for b in 0..new.len() {
+            let (o, r) = (&prev[b], &new[b]);
+            if !r.converged || !o.converged || (from_rest && self.modal.rigid[b]) {
+                continue;
+            }
+            let size = self.size(o, r);
+            moved = moved.max((r.p - o.p).norm() / (DP_MAX * size));
+            if mac(&o.x, &r.x) < MAC_STEP || (r.p - o.p).norm() > DP_MAX * size {
+                return Ok(Step::Reject(Some(new)));
+            }
+            if !from_rest && pred[b].real == r.real {
+                err = err.max((r.p - pred[b].p).norm() / size);
+            }
+        }
+        if err > ERR_REJECT {
+            return Ok(Step::Reject(Some(new)));
+        }
+        Ok(Step::Accept(new, err, moved))
+    }
+
+    /// March from the last state of `hist` to `v_end`, first trying the step `h`: the states
+    /// after it, the last at `v_end`.
+    fn march_from(
+        &mut self,
+        hist: &[State],
+        v_end: f64,
+        h: f64,
+    ) -> Result<Vec<State>, FlutterError> {
+        let mut out: Vec<State> = Vec::new();
+        let mut h = h;
+        let mut halvings = 0;
+        let mut steps = 0usize;
+        loop {
+            let v0 = out.last().map_or(hist[hist.len() - 1].v, |s| s.v);
+            if v0 >= v_end {
+                return Ok(out);
+            }
+            steps += 1;
+            if steps > MAX_STEPS {
+                return Err(FlutterError::March { speed: v0 });
+            }
+            if v0 > 0.0 {
+                h = h.min(MAX_RELATIVE_STEP * v0);
+            }
+            let v1 = if v0 + h >= v_end * (1.0 - 1e-14) {
+                v_end
+            } else {
+                v0 + h
+            };
+            // The history the step predicts from: the march so far, then this one's states.
+            let step = {
+                let mut tail: Vec<&State> = out.iter().rev().take(3).collect();
+                tail.extend(hist.iter().rev().take(3 - tail.len()));
+                tail.reverse();
+                self.try_step(&tail, v1)?
+            };
+            let accepted = match step {
+                Step::Accept(new, err, moved) => {
+                    let mut grow = if err > 0.0 {
+                        (0.9 * (ERR_TARGET / err).cbrt()).clamp(0.5, 2.0)
+                    } else {
+                        2.0
+                    };
+                    if moved > 0.0 {
+                        grow = grow.min((0.9 / moved).max(0.5));
+                    }
+                    h = (v1 - v0) * grow;
+                    Some(new)
+                }
+                Step::Reject(found) => {
+                    // A step is not halved below what the speed itself resolves.
+                    if halvings < MAX_HALVINGS && 0.5 * (v1 - v0) > 1e-12 * v1 {
+                        halvings += 1;
+                        self.stats.halvings += 1;
+                        h = 0.5 * (v1 - v0);
+                        None
+                    } else {
+                        // Give up verifying this step: the branches whose continuity fails are
+                        // kept but marked as estimates.
+                        self.stats.unverified += 1;
+                        let prev = out.last().map_or(&hist[hist.len() - 1].roots, |s| &s.roots);
+                        let mut new = match found {
+                            Some(new) => new,
+                            None => prev.clone(),
+                        };
+                        for (b, r) in new.iter_mut().enumerate() {
+                            if mac(&prev[b].x, &r.x) < MAC_FLOOR {
+                                r.converged = false;
+                            }
+                        }
+                        Some(new)
+                    }
+                }
+            };
+            if let Some(mut roots) = accepted {
+                halvings = 0;
+                let reseated = self.claim_unstable_real_roots(v1, &mut roots)?;
+                out.push(State {
+                    v: v1,
+                    roots,
+                    reseated,
+                });
+            }
+        }
+    }
+
+    /// Every real root in the right half plane is on a branch: a root no branch holds goes to
+    /// the real branch (one that sits on a less unstable real root) whose eigenvector it
+    /// matches best. Returns which branches moved.
+    fn claim_unstable_real_roots(
+        &mut self,
+        v: f64,
+        roots: &mut [Root],
+    ) -> Result<Vec<bool>, FlutterError> {
+        let n = roots.len();
+        let mut moved = vec![false; n];
+        if !roots.iter().any(|r| r.real) {
+            return Ok(moved);
+        }
+        let tol = SIGMA_TOL * self.scale;
+        let unstable: Vec<Root> = self
+            .candidates(v, 0.0)?
+            .into_iter()
+            .filter(|c| c.real && c.p.re > tol)
+            .collect();
+        for c in unstable {
+            if roots
+                .iter()
+                .any(|r| r.real && (r.p.re - c.p.re).abs() <= 1e-6 * self.scale.max(c.p.re))
+            {
+                continue;
+            }
+            // A branch on exactly zero holds the free airplane's altitude root, which stays
+            // where it is: the root goes to the other member of a split pair first.
+            let key = |b: usize| (roots[b].p.re != 0.0, mac(&roots[b].x, &c.x));
+            let best = (0..n)
+                .filter(|&b| roots[b].real && roots[b].p.re < c.p.re - tol && !moved[b])
+                .max_by(|&a, &b| {
+                    let (ka, kb) = (key(a), key(b));
+                    ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+                });
+            if let Some(b) = best {
+                let root = self.newton(v, &c).unwrap_or(Root {
+                    converged: true,
+                    ..c
+                });
+                roots[b] = root;
+                moved[b] = true;
+                self.stats.reseated += 1;
+            }
+        }
+        Ok(moved)
+    }
+
+    /// The roots at `v` from the march `trace` (which reaches at least `v`): Newton from the
+    /// roots interpolated between the march states around `v`, or, where that does not give
+    /// every branch a continuing root, a short march from the state below.
+    fn sample(&mut self, trace: &[State], v: f64) -> Result<Vec<Root>, FlutterError> {
+        let j = trace.partition_point(|s| s.v <= v).saturating_sub(1);
+        if trace[j].v == v {
+            return Ok(trace[j].roots.clone());
+        }
+        if j + 1 < trace.len() && j > 0 {
+            let (a, b) = (&trace[j], &trace[j + 1]);
+            let t = (v - a.v) / (b.v - a.v);
+            let n = a.roots.len();
+            let mut starts: Vec<Root> = Vec::with_capacity(n);
+            let mut keep: Vec<Option<Root>> = Vec::with_capacity(n);
+            for br in 0..n {
+                let (ra, rb) = (&a.roots[br], &b.roots[br]);
+                let mut start = if ra.real == rb.real {
+                    interpolate(ra, rb, t)
+                } else {
+                    ra.clone()
+                };
+                let same_kind = ra.real == rb.real && ra.converged && rb.converged;
+                if same_kind {
+                    let pts: Vec<(f64, &Root)> = trace[j.saturating_sub(1).max(1)..=j + 1]
+                        .iter()
+                        .map(|s| (s.v, &s.roots[br]))
+                        .filter(|(_, r)| r.real == ra.real && r.converged)
+                        .collect();
+                    start.p = lagrange(&pts, v, start.p);
+                }
+                if ra.real {
+                    start.p.im = 0.0;
+                }
+                let root = if same_kind && !b.reseated[br] {
+                    self.newton(v, &start)
+                        .filter(|r| r.real == ra.real && mac(&start.x, &r.x) >= MAC_STEP)
+                } else {
+                    None
+                };
+                keep.push(root);
+                starts.push(start);
+            }
+            for x in 0..n {
+                for y in x + 1..n {
+                    if let (Some(rx), Some(ry)) = (&keep[x], &keep[y])
+                        && self.same(rx, ry)
+                    {
+                        keep[x] = None;
+                        keep[y] = None;
+                    }
+                }
+            }
+            // The branches without a continuing root (estimates, a change of kind) are
+            // re-assigned as a step of the march would.
+            let mut roots = if keep.iter().all(Option::is_some) {
+                keep.into_iter().flatten().collect()
+            } else {
+                self.reassign(v, &a.roots, &starts, keep)?
+            };
+            if self.continues(&a.roots, &roots, false) {
+                self.claim_unstable_real_roots(v, &mut roots)?;
+                self.stats.samples_direct += 1;
+                return Ok(roots);
+            }
+        }
+        self.stats.samples_marched += 1;
+        let states = self.march_from(&trace[..=j], v, v - trace[j].v)?;
+        Ok(states
+            .last()
+            .map_or_else(|| trace[j].roots.clone(), |s| s.roots.clone()))
+    }
+
+    /// σ of branch `b` at `v`, continuing `lo` (and toward `hi`) with its kind: Newton from the
+    /// interpolated root, to the refinement tolerance; a short march from `lo` where that
+    /// fails.
+    fn sigma_on(
+        &mut self,
+        b: usize,
+        lo: &State,
+        hi: &State,
+        hist: &[State],
+        v: f64,
+    ) -> Option<Root> {
+        let (ra, rb) = (&lo.roots[b], &hi.roots[b]);
+        let t = (v - lo.v) / (hi.v - lo.v);
+        let start = interpolate(ra, rb, t);
+        let tol = REFINE_TOL * self.scale;
+        let ok = |r: &Root| r.real == ra.real && mac(&start.x, &r.x) >= MAC_FLOOR;
+        if let Some(r) = self
+            .newton_to(v, &start, tol)
+            .filter(ok)
+            .or_else(|| self.newton_to(v, ra, tol).filter(ok))
+            .or_else(|| self.newton_to(v, rb, tol).filter(ok))
+        {
+            return Some(r);
+        }
+        let mut h: Vec<State> = hist.to_vec();
+        h.push(lo.clone());
+        let states = self.march_from(&h, v, v - lo.v).ok()?;
+        let r = states.last()?.roots[b].clone();
+        (r.real == ra.real && r.converged)
+            .then(|| self.newton_to(v, &r, tol))
+            .flatten()
+    }
+
+    /// The speed between the states `lo` and `hi` (of one kind on branch `b`, σ of opposite
+    /// signs) where σ of branch `b` is zero, and the root there.
+    fn refine(&mut self, b: usize, lo: &State, hi: &State, hist: &[State]) -> (f64, Root) {
+        self.stats.refinements += 1;
+        let (fa, fb) = (lo.roots[b].p.re, hi.roots[b].p.re);
+        let mut best: Option<(f64, Root)> = None;
+        let mut evaluations = 0;
+        let found = roots::brent_bracketed(
+            |v| {
+                evaluations += 1;
+                let r = self.sigma_on(b, lo, hi, hist, v)?;
+                let s = r.p.re;
+                if best.as_ref().is_none_or(|(_, x)| s.abs() < x.p.re.abs()) {
+                    best = Some((v, r));
+                }
+                Some(s)
+            },
+            (lo.v, fa),
+            (hi.v, fb),
+            SPEED_TOL,
+        );
+        self.stats.refinement_evaluations += evaluations;
+        let v = match &found {
+            Ok(r) => r.root,
+            Err(_) => 0.5 * (lo.v + hi.v),
+        };
+        if let Ok(r) = &found
+            && matches!(r.stop, Stop::Converged | Stop::Zero)
+        {
+            if let Some(pair) = best.filter(|(bv, _)| *bv == v) {
+                return pair;
+            }
+            if let Some(root) = self.sigma_on(b, lo, hi, hist, v) {
+                return (v, root);
+            }
+        }
+        self.warnings.push(PkWarning::RefinementIncomplete {
+            branch: self.modal.mode_numbers[b],
+            speed: v,
+        });
+        let t = ((v - lo.v) / (hi.v - lo.v)).clamp(0.0, 1.0);
+        (v, interpolate(&lo.roots[b], &hi.roots[b], t))
+    }
+
+    /// Narrow `[lo, hi]` (σ of branch `b` of opposite signs) by marching to its midpoint
+    /// until branch `b` has the same kind, converged, at both ends.
+    fn same_kind_bracket(
+        &mut self,
+        b: usize,
+        lo: State,
+        hi: State,
+        hist: &[State],
+    ) -> Result<(State, State), FlutterError> {
+        let (mut lo, mut hi) = (lo, hi);
+        let tol = SIGMA_TOL * self.scale;
+        if hi.reseated[b] {
+            // The branch was moved onto a real root no branch followed: continue that root
+            // back to the lower speed, where it is still damped if it crossed in this step.
+            let r = &hi.roots[b];
+            if let Some(back) = self.newton(lo.v, r)
+                && back.real
+                && back.p.re < 0.0
+                && mac(&back.x, &r.x) >= MAC_FLOOR
+            {
+                lo.roots[b] = back;
+                hi.reseated[b] = false;
+            }
+        }
+        for _ in 0..60 {
+            let (ra, rb) = (&lo.roots[b], &hi.roots[b]);
+            if ra.real == rb.real && ra.converged && rb.converged && !hi.reseated[b] {
+                break;
+            }
+            if hi.v - lo.v <= 1e-12 * hi.v {
+                break;
+            }
+            let vm = 0.5 * (lo.v + hi.v);
+            let mut h: Vec<State> = hist.to_vec();
+            h.push(lo.clone());
+            let states = self.march_from(&h, vm, vm - lo.v)?;
+            let Some(mid) = states.last().cloned() else {
                 break;
             };
-            let fc = rc.p.re;
-            let step = (c - b).abs();
-            if fc.abs() <= 1e-14 * self.scale || step <= 1e-13 * c {
-                return FlutterPoint::new(self.modal, branch, c, rc.p.im);
-            }
-            if fc * fb < 0.0 {
-                a = b;
-                fa = fb;
-                sa = sb;
+            let sm = mid.roots[b].p.re;
+            let below = lo.roots[b].p.re < 0.0;
+            if (sm < -tol) == below || (sm.abs() <= tol && !below) {
+                lo = mid;
             } else {
-                fa *= 0.5;
+                hi = mid;
             }
-            b = c;
-            fb = fc;
-            sb = rc;
         }
-        // Exceptionally (the iteration lost the root): σ interpolated linearly across what is
-        // left of the bracket.
-        let t = if fa != fb { fa / (fa - fb) } else { 0.5 };
-        let speed = a + t * (b - a);
-        let omega = sa.p.im + t * (sb.p.im - sa.p.im);
-        FlutterPoint::new(self.modal, branch, speed, omega)
+        Ok((lo, hi))
+    }
+
+    /// The branch whose root at `v` (interpolated between `lo` and `hi`) the eigenvector `x`
+    /// matches best.
+    fn closest_branch(&self, lo: &State, hi: &State, v: f64, x: &CVector) -> usize {
+        let t = ((v - lo.v) / (hi.v - lo.v)).clamp(0.0, 1.0);
+        (0..lo.roots.len())
+            .max_by(|&a, &b| {
+                let xa = interpolate(&lo.roots[a], &hi.roots[a], t).x;
+                let xb = interpolate(&lo.roots[b], &hi.roots[b], t).x;
+                mac(&xa, x).total_cmp(&mac(&xb, x))
+            })
+            .unwrap_or(0)
+    }
+
+    /// The instability (or re-stabilization) of branch `b` between march states `i` and `j`.
+    fn crossing(
+        &mut self,
+        b: usize,
+        trace: &[State],
+        i: usize,
+        j: usize,
+    ) -> Result<(f64, Root), FlutterError> {
+        let (lo, hi) =
+            self.same_kind_bracket(b, trace[i].clone(), trace[j].clone(), &trace[..i])?;
+        let (v, root) = self.refine(b, &lo, &hi, &trace[..i]);
+        let other = self.closest_branch(&lo, &hi, v, &root.x);
+        if other != b {
+            self.warnings.push(PkWarning::BranchChanged {
+                branch: self.modal.mode_numbers[b],
+                to: self.modal.mode_numbers[other],
+                speed: v,
+            });
+        }
+        Ok((v, root))
+    }
+
+    /// A branch unstable at the first speed of the march, followed toward zero speed: the
+    /// crossing if it is stable somewhere below, else the lowest speed examined.
+    fn toward_rest(
+        &mut self,
+        b: usize,
+        trace: &[State],
+    ) -> Result<(f64, Root, bool), FlutterError> {
+        let first = trace[1].clone();
+        let mut upper = first.clone();
+        for d in 1..=REST_DECADES {
+            let v = first.v * 10f64.powi(-d);
+            let states = self.march_from(&trace[..1], v, v)?;
+            let Some(low) = states.last().cloned() else {
+                break;
+            };
+            let r = &low.roots[b];
+            if r.p.re < 0.0 && r.converged && r.real == upper.roots[b].real {
+                let (v, root) = self.refine(b, &low, &upper, &trace[..1]);
+                return Ok((v, root, false));
+            }
+            upper = low;
+        }
+        let r = upper.roots[b].clone();
+        Ok((upper.v, r, true))
+    }
+
+    /// Every instability on the march, by speed.
+    fn instabilities(&mut self, trace: &[State]) -> Result<Vec<Instability>, FlutterError> {
+        let modal = self.modal;
+        let tol = SIGMA_TOL * self.scale;
+        let mut out: Vec<Instability> = Vec::new();
+        if trace.len() < 2 {
+            return Ok(out);
+        }
+        for b in 0..modal.n() {
+            let class = |s: &State| {
+                let x = s.roots[b].p.re;
+                if x < -tol {
+                    -1
+                } else if x > tol {
+                    1
+                } else {
+                    0
+                }
+            };
+            let mut last_neg: Option<usize> = None;
+            let mut last_pos: Option<usize> = None;
+            let mut open: Option<usize> = None;
+            for j in 1..trace.len() {
+                match class(&trace[j]) {
+                    -1 => {
+                        if let (Some(k), Some(p)) = (open.take(), last_pos) {
+                            let (v, _) = self.crossing(b, trace, p, j)?;
+                            out[k].stable_again = Some(v);
+                        }
+                        last_neg = Some(j);
+                    }
+                    1 => {
+                        if open.is_none() {
+                            let (v, root, from_rest) = match last_neg {
+                                Some(i) => {
+                                    let (v, r) = self.crossing(b, trace, i, j)?;
+                                    (v, r, false)
+                                }
+                                None if j == 1 => self.toward_rest(b, trace)?,
+                                // Unstable after a stretch of neutral states from the start
+                                // (a rigid branch at zero): the crossing is at the first
+                                // speed it is unstable.
+                                None => (trace[j].v, trace[j].roots[b].clone(), false),
+                            };
+                            out.push(self.instability(b, v, &root, from_rest));
+                            open = Some(out.len() - 1);
+                        }
+                        last_pos = Some(j);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        out.sort_by(|a, b| a.speed.total_cmp(&b.speed));
+        Ok(out)
+    }
+
+    fn instability(&self, b: usize, v: f64, root: &Root, from_rest: bool) -> Instability {
+        let modal = self.modal;
+        let kind = match (root.real, modal.rigid[b]) {
+            (false, _) => InstabilityKind::Flutter,
+            (true, false) => InstabilityKind::Divergence,
+            (true, true) => InstabilityKind::Static,
+        };
+        let omega = if root.real { 0.0 } else { root.p.im };
+        Instability {
+            kind,
+            speed: v,
+            omega,
+            branch: modal.mode_numbers[b],
+            branch_name: branch_name(modal, b),
+            mode: modal.kinds[b],
+            frequency_hz: units::hz(omega),
+            reduced_frequency: (!root.real).then(|| omega * modal.b_ref / v),
+            dynamic_pressure: 0.5 * modal.density * v * v,
+            unstable_from_rest: from_rest,
+            stable_again: None,
+            index: b,
+        }
     }
 }
 
@@ -621,6 +1431,25 @@ fn interpolate(a: &Root, b: &Root, t: f64) -> Root {
     }
 }
 
+/// The Lagrange polynomial through the roots `pts` at `v` (`fallback` with fewer than two).
+fn lagrange(pts: &[(f64, &Root)], v: f64, fallback: C64) -> C64 {
+    let distinct = (0..pts.len()).all(|i| (i + 1..pts.len()).all(|j| pts[i].0 != pts[j].0));
+    if pts.len() < 2 || !distinct {
+        return fallback;
+    }
+    let mut p = C64::new(0.0, 0.0);
+    for (i, (ui, ri)) in pts.iter().enumerate() {
+        let mut l = 1.0;
+        for (j, (uj, _)) in pts.iter().enumerate() {
+            if i != j {
+                l *= (v - uj) / (ui - uj);
+            }
+        }
+        p += ri.p * l;
+    }
+    p
+}
+
 /// Predict the roots at `v` from the latest marching states `hist` (oldest first, at least
 /// one): the root extrapolated by the quadratic (or line) through up to three latest consistent
 /// roots of the same kind, the eigenvector along the line through the last two.
@@ -633,22 +1462,11 @@ fn predict(hist: &[(f64, &[Root])], v: f64, omega_min: f64) -> Vec<Root> {
                 .iter()
                 .rev()
                 .take(3)
+                .filter(|(u, _)| *u > 0.0)
                 .map(|(u, r)| (*u, &r[b]))
                 .take_while(|(_, r)| r.real == cur.real && r.converged)
                 .collect();
-            let mut p = C64::new(0.0, 0.0);
-            for (i, (ui, ri)) in pts.iter().enumerate() {
-                let mut l = 1.0;
-                for (j, (uj, _)) in pts.iter().enumerate() {
-                    if i != j {
-                        l *= (v - uj) / (ui - uj);
-                    }
-                }
-                p += ri.p * l;
-            }
-            if pts.is_empty() {
-                p = cur.p;
-            }
+            let mut p = lagrange(&pts, v, cur.p);
             if cur.real {
                 p.im = 0.0;
             } else if p.im < omega_min {
@@ -677,7 +1495,9 @@ fn predict(hist: &[(f64, &[Root])], v: f64, omega_min: f64) -> Vec<Root> {
         .collect()
 }
 
-/// Run the p-k method over `speeds` (finite, positive, increasing) on the modal system.
+/// Run the p-k method on the modal system and sample it at `speeds` (finite, positive,
+/// increasing): the march to the highest of them, the branches at each, and every
+/// instability up to the highest.
 pub fn p_k(modal: &ModalAero, speeds: &[f64]) -> Result<PkResult, FlutterError> {
     if speeds.is_empty()
         || speeds.iter().any(|v| !(v.is_finite() && *v > 0.0))
@@ -687,124 +1507,44 @@ pub fn p_k(modal: &ModalAero, speeds: &[f64]) -> Result<PkResult, FlutterError> 
     }
     let n = modal.n();
     let mut solver = Solver::new(modal);
-    let rest: Vec<Root> = (0..n)
-        .map(|b| {
-            let x = CVector::from_fn(n, |i, _| C64::new(if i == b { 1.0 } else { 0.0 }, 0.0));
-            let real = modal.rigid[b] || modal.omega[b] <= solver.omega_min;
-            let p = if real {
-                C64::new(0.0, 0.0)
-            } else {
-                Complex::new(0.0, modal.omega[b])
-            };
-            Root {
-                p,
-                x,
-                real,
-                converged: true,
-            }
-        })
-        .collect();
+    let v_end = speeds[speeds.len() - 1];
+    let rest = solver.rest();
+    if modal.density == 0.0 && !solver.damped {
+        // In vacuum nothing depends on the speed: every branch is its wind-off mode.
+        let states: Vec<Vec<Root>> = vec![rest; speeds.len()];
+        let branches = (0..n).map(|b| Branch::new(modal, b, &states)).collect();
+        return Ok(PkResult {
+            speeds: speeds.to_vec(),
+            branches,
+            flutter: None,
+            instabilities: Vec::new(),
+            b_ref: modal.b_ref,
+            stats: solver.stats,
+            warnings: Vec::new(),
+        });
+    }
+    let start = State {
+        v: 0.0,
+        roots: rest,
+        reseated: vec![false; n],
+    };
+    let mut trace = vec![start];
+    let first = solver.first_speed().min(v_end);
+    let states = solver.march_from(&trace, v_end, first)?;
+    trace.extend(states);
+    solver.stats.march_steps = trace.len() - 1;
 
-    // March from rest in steps of at most `max_step`, whatever the output grid, so that the
-    // branches (defined by continuation) do not depend on how coarsely they are reported.
-    let max_step = speeds[speeds.len() - 1] / MIN_STEPS as f64;
-    let mut trace: Vec<(f64, Vec<Root>)> = Vec::with_capacity(speeds.len().max(MIN_STEPS));
-    let mut states: Vec<Vec<Root>> = Vec::with_capacity(speeds.len());
+    let mut samples: Vec<Vec<Root>> = Vec::with_capacity(speeds.len());
     for &v in speeds {
-        let (v_prev, _) = trace.last().map_or((0.0, &rest), |(u, r)| (*u, r));
-        let m = ((v - v_prev) / max_step).ceil().max(1.0) as usize;
-        for i in 1..=m {
-            let vi = if i == m {
-                v
-            } else {
-                v_prev + (v - v_prev) * i as f64 / m as f64
-            };
-            let (v0, prev) = trace
-                .last()
-                .map_or((0.0, rest.as_slice()), |(u, r)| (*u, r.as_slice()));
-            // No extrapolation from rest: at V → 0 the roots tend to the frequencies with the
-            // air's apparent mass, not to the wind-off ones of the rest state.
-            let pred = if trace.is_empty() {
-                rest.clone()
-            } else {
-                let from = trace.len().saturating_sub(3);
-                let hist: Vec<(f64, &[Root])> = trace[from..]
-                    .iter()
-                    .map(|(u, r)| (*u, r.as_slice()))
-                    .collect();
-                predict(&hist, vi, solver.omega_min)
-            };
-            let new = solver.advance(v0, vi, prev, &pred, 0)?;
-            trace.push((vi, new));
-        }
-        states.push(trace[trace.len() - 1].1.clone());
+        samples.push(solver.sample(&trace, v)?);
     }
+    let instabilities = solver.instabilities(&trace)?;
+    let flutter = instabilities
+        .iter()
+        .find(|i| i.kind == InstabilityKind::Flutter)
+        .map(|i| i.point(modal));
 
-    // The flutter point: the lowest oscillatory crossing over all branches, found on the
-    // marching trace (at least as fine as the output grid).
-    let tol = SIGMA_TOL * solver.scale;
-    let mut flutter: Option<FlutterPoint> = None;
-    for b in 0..n {
-        // At rest every elastic branch is neutral and air damps it at once: a branch already
-        // unstable at the first step crossed below it, between a speed found by halving and
-        // the first one.
-        let (v_first, first) = (trace[0].0, &trace[0].1[b]);
-        if !modal.rigid[b] && !first.real && first.converged && first.p.re > tol {
-            let mut v = v_first;
-            for _ in 0..40 {
-                v *= 0.5;
-                let low = solver.advance(0.0, v, &rest, &rest, 0)?;
-                let r = &low[b];
-                if r.p.re < -tol && !r.real && r.converged {
-                    let fp = solver.refine(b, v, r, v_first, first);
-                    if flutter.is_none_or(|f| fp.speed < f.speed) {
-                        flutter = Some(fp);
-                    }
-                    break;
-                }
-            }
-            continue;
-        }
-        let mut last_stable: Option<usize> = None;
-        for j in 0..trace.len() {
-            let s = trace[j].1[b].p.re;
-            if s < -tol {
-                last_stable = Some(j);
-            } else if s > tol {
-                let rj = &trace[j].1[b];
-                if let Some(i) = last_stable
-                    && !trace[i].1[b].real
-                    && trace[i].1[b].converged
-                    && !rj.real
-                    && rj.converged
-                {
-                    let (vi, ri) = (trace[i].0, trace[i].1[b].clone());
-                    let fp = solver.refine(b, vi, &ri, trace[j].0, rj);
-                    if flutter.is_none_or(|f| fp.speed < f.speed) {
-                        flutter = Some(fp);
-                    }
-                    break;
-                }
-                last_stable = None;
-            }
-        }
-    }
-
-    let branches: Vec<Branch> = (0..n)
-        .map(|b| {
-            Branch::new(
-                modal.mode_numbers[b],
-                modal.omega[b],
-                modal.rigid[b],
-                states
-                    .iter()
-                    .map(|s| if s[b].real { 0.0 } else { s[b].p.im })
-                    .collect(),
-                states.iter().map(|s| s[b].p.re).collect(),
-                states.iter().map(|s| s[b].converged).collect(),
-            )
-        })
-        .collect();
+    let branches: Vec<Branch> = (0..n).map(|b| Branch::new(modal, b, &samples)).collect();
     solver.stats.unconverged = branches
         .iter()
         .map(|br| br.converged.iter().filter(|&&c| !c).count())
@@ -812,19 +1552,25 @@ pub fn p_k(modal: &ModalAero, speeds: &[f64]) -> Result<PkResult, FlutterError> 
     let finite = branches
         .iter()
         .all(|br| br.omega.iter().chain(&br.sigma).all(|v| v.is_finite()))
-        && flutter.is_none_or(|f| {
-            [f.speed, f.omega, f.frequency_hz, f.reduced_frequency]
-                .iter()
-                .all(|v| v.is_finite())
-        });
+        && instabilities
+            .iter()
+            .all(|i| [i.speed, i.omega].iter().all(|v| v.is_finite()));
     if !finite {
         return Err(FlutterError::NonFinite { what: "a p-k root" });
+    }
+    let mut warnings = std::mem::take(&mut solver.warnings);
+    if solver.stats.unverified > 0 {
+        warnings.push(PkWarning::Unverified {
+            steps: solver.stats.unverified,
+        });
     }
     Ok(PkResult {
         speeds: speeds.to_vec(),
         branches,
         flutter,
+        instabilities,
         b_ref: modal.b_ref,
         stats: solver.stats,
+        warnings,
     })
 }

@@ -78,8 +78,10 @@
 //! evaluation independent of the strip count at ~1e-12 relative accuracy.
 
 use nalgebra::{Complex, DMatrix, DVector};
+use serde::Serialize;
 
 use super::FlutterError;
+use crate::assembly::{Layout, root_functionals};
 use crate::basis::Jet;
 use crate::model::{Case, Model, Side, StationTable};
 use crate::quadrature::Rule;
@@ -113,9 +115,15 @@ pub struct ModeSamples {
 /// `y = a0 + ā0 ξ + Σ a_n y_n`, `φ = b0 + Σ b_m φ_m` and its ξ-derivatives (divide by the
 /// semispan L for x-derivatives).
 pub fn sample_modes(solution: &Solution, modes: &[usize], xi: &[f64]) -> ModeSamples {
+    let vectors: Vec<&DVector<f64>> = modes.iter().map(|&m| &solution.modes()[m].q).collect();
+    sample_vectors(solution, &vectors, xi)
+}
+
+/// [`sample_modes`] for any vectors of the solution's generalized coordinates.
+pub fn sample_vectors(solution: &Solution, vectors: &[&DVector<f64>], xi: &[f64]) -> ModeSamples {
     let layout = solution.layout();
     let (nd, nt) = (layout.n_deflection(), layout.n_twist());
-    let (np, nm) = (xi.len(), modes.len());
+    let (np, nm) = (xi.len(), vectors.len());
     let mut s = ModeSamples {
         xi: xi.to_vec(),
         y: DMatrix::zeros(np, nm),
@@ -128,8 +136,7 @@ pub fn sample_modes(solution: &Solution, modes: &[usize], xi: &[f64]) -> ModeSam
     for (p, &x) in xi.iter().enumerate() {
         solution.basis().deflection_row(x, &mut yr);
         solution.basis().twist_row(x, &mut pr);
-        for (j, &m) in modes.iter().enumerate() {
-            let q = &solution.modes()[m].q;
+        for (j, q) in vectors.iter().enumerate() {
             let (mut y, mut dy, mut f, mut df) = (0.0, 0.0, 0.0, 0.0);
             for (r, jet) in yr.iter().enumerate() {
                 y += jet.v * q[r];
@@ -146,6 +153,111 @@ pub fn sample_modes(solution: &Solution, modes: &[usize], xi: &[f64]) -> ModeSam
         }
     }
     s
+}
+
+/// What a retained mode is, as its branch is named: an elastic mode by the motion that
+/// dominates its strain energy, a rigid-body mode by the motion of the airplane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModeKind {
+    Bending,
+    Torsion,
+    /// Vertical translation of the free airplane (symmetric case).
+    Heave,
+    /// Pitch of the free airplane about its mass centre (symmetric case).
+    Pitch,
+    /// Roll of the free airplane (antisymmetric case).
+    Roll,
+    /// A rigid-body motion of another kind (the one a suspension spring leaves free).
+    Rigid,
+}
+
+impl ModeKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModeKind::Bending => "bending",
+            ModeKind::Torsion => "torsion",
+            ModeKind::Heave => "heave",
+            ModeKind::Pitch => "pitch",
+            ModeKind::Roll => "roll",
+            ModeKind::Rigid => "rigid",
+        }
+    }
+
+    /// The short name of the tables: `B`, `T` for elastic modes, the word for rigid ones.
+    pub fn short(self) -> &'static str {
+        match self {
+            ModeKind::Bending => "B",
+            ModeKind::Torsion => "T",
+            k => k.as_str(),
+        }
+    }
+
+    pub fn is_rigid(self) -> bool {
+        !matches!(self, ModeKind::Bending | ModeKind::Torsion)
+    }
+}
+
+impl std::fmt::Display for ModeKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// The retained modes of a solution: every rigid-body mode, then the lowest `elastic` elastic
+/// ones. In the symmetric case the two rigid-body modes are taken as pure heave (no pitch at
+/// the root) and its mass-orthogonal complement, pitch: the same subspace as the solver's pair
+/// (so the same flutter problem), with branches that are named by what they are.
+fn retained(
+    model: &Model,
+    solution: &Solution,
+    elastic: usize,
+) -> (Vec<usize>, Vec<DVector<f64>>, Vec<ModeKind>) {
+    let all = solution.modes();
+    let rigid: Vec<usize> = (0..all.len()).filter(|&i| all[i].rigid).collect();
+    let mut modes = rigid.clone();
+    modes.extend((0..all.len()).filter(|&i| !all[i].rigid).take(elastic));
+    let mut vectors: Vec<DVector<f64>> = modes.iter().map(|&i| all[i].q.clone()).collect();
+    let mut kinds: Vec<ModeKind> = modes
+        .iter()
+        .map(|&i| match (all[i].rigid, all[i].content()) {
+            (true, _) => ModeKind::Rigid,
+            (false, "bending") => ModeKind::Bending,
+            _ => ModeKind::Torsion,
+        })
+        .collect();
+    let [_, theta, _] = root_functionals(model, solution.layout());
+    let at =
+        |f: &Vec<(usize, f64)>, q: &DVector<f64>| f.iter().map(|&(i, v)| v * q[i]).sum::<f64>();
+    match (
+        solution.analysis().case,
+        rigid.len(),
+        solution.spring_used(),
+    ) {
+        (Case::Symmetric, 2, false) => {
+            let (q1, q2) = (&all[rigid[0]].q, &all[rigid[1]].q);
+            let (t1, t2) = (at(&theta, q1), at(&theta, q2));
+            let n = t1.hypot(t2);
+            if n > 0.0 {
+                // Coefficients (t2, −t1) make θ = 0; (t1, t2) is orthogonal to them, and the
+                // modes are mass-orthonormal, so both combinations are too.
+                let heave = (q1 * t2 - q2 * t1) / n;
+                let heave = if heave[Layout::A0] < 0.0 {
+                    -heave
+                } else {
+                    heave
+                };
+                let pitch = (q1 * t1 + q2 * t2) / n;
+                vectors[0] = heave;
+                vectors[1] = pitch;
+                kinds[0] = ModeKind::Heave;
+                kinds[1] = ModeKind::Pitch;
+            }
+        }
+        (Case::Antisymmetric, 1, _) => kinds[0] = ModeKind::Roll,
+        _ => {}
+    }
+    (modes, vectors, kinds)
 }
 
 /// Circulatory terms of the strips that share one value of C.
@@ -182,6 +294,12 @@ pub struct ModalAero {
     /// Indices into `Solution::modes` of the retained modes, ascending (rigid first); the
     /// flutter branches start from them in this order.
     pub modes: Vec<usize>,
+    /// The retained modes' shapes in the solution's generalized coordinates, mass-normalized
+    /// and mass-orthogonal (the solver's, except that the symmetric case's two rigid-body
+    /// modes are re-based into heave and pitch).
+    pub vectors: Vec<DVector<f64>>,
+    /// What each retained mode is (its branch's name).
+    pub kinds: Vec<ModeKind>,
     /// Their mode numbers (`Mode::n`, 1-based).
     pub mode_numbers: Vec<usize>,
     /// Their wind-off circular frequencies, rad/s (0 for rigid-body modes).
@@ -196,6 +314,12 @@ pub struct ModalAero {
     pub speed_points: usize,
     /// Λ, radians.
     pub sweep: f64,
+    /// The structural damping `g` of each retained mode (0 for the rigid-body ones): the
+    /// stiffness is `K_jj (1 + i g_j)` on an oscillating root.
+    pub structural_damping: Vec<f64>,
+    /// The speed of sound, where the circulatory terms take the Prandtl–Glauert factor of
+    /// each speed's Mach number (`None`: incompressible).
+    pub speed_of_sound: Option<f64>,
     n0: DMatrix<f64>,
     n1: DMatrix<f64>,
     groups: Vec<Group>,
@@ -237,11 +361,9 @@ impl ModalAero {
         let aero = model.aero.ok_or(FlutterError::NoAero)?;
         model.validate()?;
         let table = model.table();
-        let all = solution.modes();
         // The rigid-body modes always take part; then the lowest elastic ones, as many as
         // asked for and the analysis has.
-        let mut modes: Vec<usize> = (0..all.len()).filter(|&i| all[i].rigid).collect();
-        modes.extend((0..all.len()).filter(|&i| !all[i].rigid).take(aero.modes()));
+        let (modes, vectors, kinds) = retained(model, solution, aero.modes());
         let n = modes.len();
 
         let l = model.semispan;
@@ -259,7 +381,8 @@ impl ModalAero {
 
         let xs: Vec<f64> = model.stations.iter().map(|s| s.x).collect();
         let rule = Rule::new(&xs, solution.basis().max_wavenumber());
-        let samples = sample_modes(solution, &modes, rule.points());
+        let refs: Vec<&DVector<f64>> = vectors.iter().collect();
+        let samples = sample_vectors(solution, &refs, rule.points());
 
         let mut n0 = DMatrix::zeros(n, n);
         let mut n1 = DMatrix::zeros(n, n);
@@ -376,12 +499,16 @@ impl ModalAero {
             omega: modes.iter().map(|&i| sm[i].omega).collect(),
             rigid: modes.iter().map(|&i| sm[i].rigid).collect(),
             modes,
+            vectors,
+            kinds,
             b_ref,
             density: aero.density,
             lift_slope: a0,
             speed_max: aero.speed_max,
             speed_points: aero.speed_points(),
             sweep,
+            structural_damping: vec![0.0; n],
+            speed_of_sound: None,
             n0,
             n1,
             groups,
@@ -405,6 +532,31 @@ impl ModalAero {
 
     pub fn rigid_count(&self) -> usize {
         self.rigid.iter().filter(|&&r| r).count()
+    }
+
+    /// The modes of the wing in still air (`V → 0⁺`: the apparent mass of the air on the
+    /// structure, `K x = ω² (I + ρN₀) x`), as (ω, x) with x mass-normalized on `I + ρN₀`;
+    /// `None` in vacuum (they are the wind-off modes) or if the apparent mass is not positive
+    /// definite.
+    pub fn still_air_modes(&self) -> Option<Vec<(f64, DVector<f64>)>> {
+        if self.density == 0.0 {
+            return None;
+        }
+        let n = self.n();
+        let m = DMatrix::identity(n, n) + &self.n0 * self.density;
+        let l = m.cholesky()?.l();
+        let linv = l.try_inverse()?;
+        let a = &linv * self.stiffness() * linv.transpose();
+        let eig = ((&a + a.transpose()) * 0.5).symmetric_eigen();
+        let lt = linv.transpose();
+        Some(
+            (0..n)
+                .map(|i| {
+                    let x = &lt * eig.eigenvectors.column(i);
+                    (eig.eigenvalues[i].max(0.0).sqrt(), x)
+                })
+                .collect(),
+        )
     }
 
     /// Generalized stiffness `K = diag(ω_i²)` (exactly zero for rigid-body modes).

@@ -74,6 +74,7 @@ fn json_follows_the_contract() {
             "reference_semichord",
             "k_method",
             "stats",
+            "instabilities",
             "basis",
             "warnings"
         ]
@@ -91,7 +92,8 @@ fn json_follows_the_contract() {
             "omega_rad_s",
             "frequency_hz",
             "reduced_frequency",
-            "branch"
+            "branch",
+            "unstable_from_rest"
         ]
     );
     // `docs/reference-cases.md` §"Goland wing", through the command line.
@@ -127,7 +129,10 @@ fn json_follows_the_contract() {
                 "damping",
                 "converged",
                 "rigid",
-                "wind_off_hz"
+                "wind_off_hz",
+                "name",
+                "mode",
+                "structural_damping"
             ]
         );
         assert_eq!(b["branch"], i + 1);
@@ -154,6 +159,42 @@ fn json_follows_the_contract() {
     }
     // Branch 1 (bending) becomes a real root on its way to divergence: null g there.
     assert!(branches[0]["damping"][199].is_null());
+    assert_eq!(branches[0]["name"], "1 B 7.664 Hz");
+    assert_eq!(branches[1]["name"], "2 T 15.25 Hz");
+    assert_eq!(branches[1]["mode"], "torsion");
+    // Every instability: flutter on the torsion branch, then divergence of the bending one,
+    // the first of each also as `flutter` and `divergence`.
+    let inst = v["instabilities"].as_array().unwrap();
+    assert_eq!(inst.len(), 2, "{inst:?}");
+    assert_eq!(
+        keys(&inst[0]),
+        [
+            "kind",
+            "speed",
+            "omega_rad_s",
+            "branch",
+            "branch_name",
+            "mode",
+            "frequency_hz",
+            "reduced_frequency",
+            "dynamic_pressure",
+            "unstable_from_rest",
+            "stable_again"
+        ]
+    );
+    assert_eq!(inst[0]["kind"], "flutter");
+    assert_eq!(inst[0]["speed"], f["speed"]);
+    assert_eq!(inst[0]["branch"], 2);
+    assert_eq!(inst[1]["kind"], "divergence");
+    assert_eq!(inst[1]["branch"], 1);
+    assert!(inst[1]["reduced_frequency"].is_null());
+    assert_rel(
+        inst[1]["speed"].as_f64().unwrap(),
+        v["divergence"]["speed"].as_f64().unwrap(),
+        1e-9,
+        "divergence of the march and of the static problem",
+    );
+    assert_eq!(v["warnings"].as_array().unwrap().len(), 0);
 }
 
 #[test]
