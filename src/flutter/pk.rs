@@ -69,9 +69,6 @@ const OMEGA_MIN: f64 = 1e-7;
 const GRID_TOL: f64 = 1e-9;
 const REFINE_TOL: f64 = 1e-12;
 const NEWTON_MAX_ITERATIONS: usize = 60;
-/// A real root predicted within this fraction of the frequency scale of zero is first tested
-/// for being exactly zero.
-const ZERO_ROOT: f64 = 1e-6;
 /// Lowest MAC between a branch's eigenvector and its own at the previous speed for the
 /// one-to-one assignment of a step.
 const MAC_FLOOR: f64 = 0.5;
@@ -523,7 +520,7 @@ impl<'a> Solver<'a> {
     fn newton_to(&mut self, v: f64, start: &Root, tol: f64) -> Option<Root> {
         let n = self.modal.n();
         let real = start.real;
-        if real && start.p.norm_sqr() <= (ZERO_ROOT * self.scale).powi(2) {
+        if real && start.p == C64::new(0.0, 0.0) {
             // A root at exactly zero: the free airplane's altitude root, which the flight-path
             // root (pitch with the sink rate that leaves the upwash unchanged) joins as a
             // defective double root, where Newton converges only linearly. It is exact when
@@ -848,11 +845,15 @@ impl<'a> Solver<'a> {
             })
             .collect();
         let a = assign(&cost);
-        a.iter().enumerate().all(|(i, &c)| i == c)
-            && cost
-                .iter()
-                .enumerate()
-                .all(|(i, row)| 1.0 - row[i] >= MAC_FLOOR)
+        // Where two roots meet their eigenvectors do too, and the optimal assignment may be
+        // another by rounding: the identity stands if it is as good to 1e-9.
+        let identity: f64 = (0..cost.len()).map(|i| cost[i][i]).sum();
+        let optimal: f64 = a.iter().enumerate().map(|(i, &c)| cost[i][c]).sum();
+        let ok = a.iter().enumerate().all(|(i, &c)| i == c) || identity <= optimal + 1e-9;
+        ok && cost
+            .iter()
+            .enumerate()
+            .all(|(i, row)| 1.0 - row[i] >= MAC_FLOOR)
     }
 
     /// The size a root's move is measured against.
@@ -949,6 +950,7 @@ impl<'a> Solver<'a> {
         let mut out: Vec<State> = Vec::new();
         let mut h = h;
         let mut halvings = 0;
+        let mut first_v1 = f64::NAN;
         let mut steps = 0usize;
         loop {
             let v0 = out.last().map_or(hist[hist.len() - 1].v, |s| s.v);
@@ -967,6 +969,9 @@ impl<'a> Solver<'a> {
             } else {
                 v0 + h
             };
+            if halvings == 0 {
+                first_v1 = v1;
+            }
             // The history the step predicts from: the march so far, then this one's states.
             let step = {
                 let mut tail: Vec<&State> = out.iter().rev().take(3).collect();
@@ -985,9 +990,9 @@ impl<'a> Solver<'a> {
                         grow = grow.min((0.9 / moved).max(0.5));
                     }
                     h = (v1 - v0) * grow;
-                    Some(new)
+                    Some((v1, new))
                 }
-                Step::Reject(found) => {
+                Step::Reject(_) => {
                     // A step is not halved below what the speed itself resolves.
                     if halvings < MAX_HALVINGS && 0.5 * (v1 - v0) > 1e-12 * v1 {
                         halvings += 1;
@@ -995,24 +1000,36 @@ impl<'a> Solver<'a> {
                         h = 0.5 * (v1 - v0);
                         None
                     } else {
-                        // Give up verifying this step: the branches whose continuity fails are
-                        // kept but marked as estimates.
+                        // Give up verifying this step (a point where roots meet, at which no
+                        // step is small enough): jump a little past it and accept what is
+                        // found there, the branches whose continuity fails marked as
+                        // estimates.
                         self.stats.unverified += 1;
+                        let jump = (v0 + (1e-6 * v0).max((first_v1 - v0) / 1024.0)).min(v_end);
                         let prev = out.last().map_or(&hist[hist.len() - 1].roots, |s| &s.roots);
-                        let mut new = match found {
-                            Some(new) => new,
-                            None => prev.clone(),
+                        let prev = prev.clone();
+                        let tail: Vec<&State> = {
+                            let mut t: Vec<&State> = out.iter().rev().take(3).collect();
+                            t.extend(hist.iter().rev().take(3 - t.len()));
+                            t.reverse();
+                            t
                         };
+                        let found = match self.try_step(&tail, jump)? {
+                            Step::Accept(new, ..) => Some(new),
+                            Step::Reject(found) => found,
+                        };
+                        let mut new = found.unwrap_or_else(|| prev.clone());
                         for (b, r) in new.iter_mut().enumerate() {
                             if mac(&prev[b].x, &r.x) < MAC_FLOOR {
                                 r.converged = false;
                             }
                         }
-                        Some(new)
+                        h = jump - v0;
+                        Some((jump, new))
                     }
                 }
             };
-            if let Some(mut roots) = accepted {
+            if let Some((v1, mut roots)) = accepted {
                 halvings = 0;
                 let reseated = self.claim_unstable_real_roots(v1, &mut roots)?;
                 out.push(State {

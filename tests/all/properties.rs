@@ -13,10 +13,10 @@ use wingmodes::reference::{self, Options, fem::Order};
 use wingmodes::{Analysis, Case, Coupling, Model, Solution, solve};
 
 /// A small linear congruential generator: the same wings on every run.
-struct Rng(u64);
+pub(crate) struct Rng(pub(crate) u64);
 
 impl Rng {
-    fn next(&mut self) -> f64 {
+    pub(crate) fn next(&mut self) -> f64 {
         self.0 = self
             .0
             .wrapping_mul(6364136223846793005)
@@ -25,12 +25,12 @@ impl Rng {
     }
 
     /// Uniform in `[a, b)`.
-    fn uniform(&mut self, a: f64, b: f64) -> f64 {
+    pub(crate) fn uniform(&mut self, a: f64, b: f64) -> f64 {
         a + (b - a) * self.next()
     }
 
     /// Log-uniform in `[a, b)`.
-    fn log(&mut self, a: f64, b: f64) -> f64 {
+    pub(crate) fn log(&mut self, a: f64, b: f64) -> f64 {
         (a.ln() + (b.ln() - a.ln()) * self.next()).exp()
     }
 
@@ -42,7 +42,7 @@ impl Rng {
 /// A random valid wing: 1 to 4 station intervals (sometimes a step), every station with mass
 /// and polar inertia (so the rigid motions always carry mass), stiffness varying by up to 10×
 /// between stations, up to two point masses, usually a fuselage, sometimes a spring.
-fn random_wing(seed: u64) -> Model {
+pub(crate) fn random_wing(seed: u64) -> Model {
     let mut r = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x5DEE_CE66);
     r.next();
     let l = r.log(0.5, 50.0);
