@@ -1,14 +1,20 @@
-//! `wingmodes flutter`: the flutter and divergence points, then the p-k branches over the
-//! speed sweep, as a table, one JSON object or CSV.
+//! `wingmodes flutter`: the instabilities (flutter, divergence, static), then the p-k branches
+//! over the speed sweep, as a table of 80-column blocks, one JSON object or CSV. Every number
+//! carries its unit where the model's `units` label names a system.
 
 use std::fmt::Write;
 
-use wingmodes::flutter::{self, Branch, FlutterAnalysis, FlutterError, FlutterPoint, Options};
+use wingmodes::flutter::{
+    self, Branch, FlutterAnalysis, FlutterError, Instability, InstabilityKind, Options,
+};
+use wingmodes::units::UnitSystem;
 
 use super::{Failure, emit, header, load, sig};
 use crate::FlutterArgs;
 
-/// Width of one branch's columns in the table: frequency and damping.
+/// The table's width, and the width of one branch's columns: frequency and damping.
+const WIDTH: usize = 80;
+const SPEED_WIDTH: usize = 10;
 const FREQ_WIDTH: usize = 9;
 const DAMPING_WIDTH: usize = 10;
 
@@ -37,7 +43,9 @@ pub fn run(args: &FlutterArgs) -> Result<(), Failure> {
         return emit(&csv(&r));
     }
     let mut out = String::new();
-    writeln!(out, "{}", header(&l, Some(&sol))).ok();
+    for line in header(&l, Some(&sol)).lines() {
+        out.push_str(&wrap(line, 10));
+    }
     out.push_str(&table(&r));
     emit(&out)
 }
@@ -61,46 +69,201 @@ fn csv(r: &FlutterAnalysis) -> String {
     out
 }
 
-fn point(p: &FlutterPoint) -> String {
-    format!(
-        "{} at {} rad/s ({} Hz), k = {}, branch {}",
-        short(p.speed, 7),
-        short(p.omega, 6),
-        short(p.frequency_hz, 6),
-        short(p.reduced_frequency, 5),
-        p.branch
-    )
+/// The unit names of the output: the model's system's, or the dimensions where the label
+/// names none.
+struct Units {
+    speed: &'static str,
+    length: &'static str,
+    density: &'static str,
+    pressure: &'static str,
+    known: bool,
 }
 
-/// The summary lines, then a row per speed with each branch's frequency (Hz) and damping g.
-fn table(r: &FlutterAnalysis) -> String {
+impl Units {
+    fn of(label: &str) -> Units {
+        match UnitSystem::of(label) {
+            Some(s) => Units {
+                speed: s.speed(),
+                length: s.length(),
+                density: s.density(),
+                pressure: s.pressure(),
+                known: true,
+            },
+            None => Units {
+                speed: "L/s",
+                length: "L",
+                density: "M/L³",
+                pressure: "F/L²",
+                known: false,
+            },
+        }
+    }
+}
+
+/// `v` to `digits` significant figures without trailing zeros (`1.225`, `300`, `1.146e-7`).
+fn short(v: f64, digits: usize) -> String {
+    let s = sig(v, digits);
+    let (mantissa, exponent) = match s.find('e') {
+        Some(i) => s.split_at(i),
+        None => (s.as_str(), ""),
+    };
+    if mantissa.contains('.') {
+        format!(
+            "{}{exponent}",
+            mantissa.trim_end_matches('0').trim_end_matches('.')
+        )
+    } else {
+        s
+    }
+}
+
+/// An estimated relative error as `± 2e-6`.
+fn plus_minus(e: f64) -> String {
+    format!("± {:.0e}", e)
+}
+
+/// One instability as a line of the list.
+fn instability(i: &Instability, u: &Units) -> String {
+    let what = format!("{:<12}", i.kind.as_str());
+    let at = if i.unstable_from_rest {
+        format!(
+            "unstable from rest (at every speed down to {} {})",
+            short(i.speed, 3),
+            u.speed
+        )
+    } else {
+        let mut s = format!("{} {}", short(i.speed, 7), u.speed);
+        match i.kind {
+            InstabilityKind::Flutter => write!(
+                s,
+                " at {} rad/s ({} Hz)",
+                short(i.omega, 6),
+                short(i.frequency_hz, 5)
+            ),
+            _ => write!(s, ", q = {} {}", short(i.dynamic_pressure, 6), u.pressure),
+        }
+        .ok();
+        s
+    };
+    let mut line = format!("  {what}{at}, branch {}", i.branch_name);
+    if let Some(v) = i.stable_again {
+        write!(line, ", damped again at {} {}", short(v, 6), u.speed).ok();
+    }
+    line
+}
+
+/// Wrap `text` at `WIDTH` columns between words (runs of spaces kept), continuation lines
+/// indented by `indent`.
+fn wrap(text: &str, indent: usize) -> String {
     let mut out = String::new();
-    writeln!(
-        out,
-        "aero: density {}, lift slope {}/rad, {} branches, {} speeds to {}, b = {} (semichord at 0.75 semispan)",
-        short(r.density, 6),
-        short(r.lift_slope, 5),
-        r.branches.len(),
-        r.speeds.len(),
-        short(*r.speeds.last().unwrap_or(&0.0), 6),
-        short(r.reference_semichord, 6),
-    )
-    .ok();
+    let mut line = String::new();
+    for (i, word) in text.split(' ').enumerate() {
+        let add = if i == 0 {
+            word.to_string()
+        } else {
+            format!(" {word}")
+        };
+        let full = line.chars().count() + add.chars().count() > WIDTH;
+        if full && !word.is_empty() && !line.trim().is_empty() {
+            out.push_str(line.trim_end());
+            out.push('\n');
+            line = " ".repeat(indent) + word;
+        } else {
+            line.push_str(&add);
+        }
+    }
+    out.push_str(&line);
+    out.push('\n');
+    out
+}
+
+/// The summary lines, the instabilities, then the V-g table in blocks of as many branches as
+/// fit 80 columns: a row per speed with each branch's frequency (Hz) and damping g.
+fn table(r: &FlutterAnalysis) -> String {
+    let u = Units::of(&r.units);
+    let mut out = String::new();
+    let vmax = r.speeds.last().copied().unwrap_or(0.0);
+    out.push_str(&wrap(
+        &format!(
+            "aero: density {} {}, lift slope {}/rad, b = {} {} (semichord at 0.75 semispan), {} branches, {} speeds to {} {}",
+            short(r.density, 6),
+            u.density,
+            short(r.lift_slope, 5),
+            short(r.reference_semichord, 6),
+            u.length,
+            r.branches.len(),
+            r.speeds.len(),
+            short(vmax, 6),
+            u.speed,
+        ),
+        6,
+    ));
+    if !u.known {
+        out.push_str("units: the model's consistent units (length L, mass M, force F)\n");
+    }
     match &r.flutter {
-        Some(p) => writeln!(out, "flutter (p-k): {}", point(p)),
-        None => writeln!(out, "flutter (p-k): none up to the highest speed"),
+        Some(p) if p.unstable_from_rest => {
+            out.push_str(&wrap(
+                &format!(
+                    "flutter (p-k): unstable from rest, branch {} (at every speed down to {} {})",
+                    r.branches[p.index].name,
+                    short(p.speed, 3),
+                    u.speed
+                ),
+                15,
+            ));
+            Ok(())
+        }
+        Some(p) => {
+            let estimate = p
+                .error_estimate
+                .map(|e| format!(" {}", plus_minus(e)))
+                .unwrap_or_default();
+            out.push_str(&wrap(
+                &format!(
+                    "flutter (p-k): {} {}{estimate} at {} rad/s ({} Hz), k = {}, branch {}",
+                    short(p.speed, 7),
+                    u.speed,
+                    short(p.omega, 6),
+                    short(p.frequency_hz, 6),
+                    short(p.reduced_frequency, 5),
+                    r.branches[p.index].name
+                ),
+                15,
+            ));
+            Ok(())
+        }
+        None => writeln!(
+            out,
+            "flutter (p-k): none up to {} {}",
+            short(vmax, 6),
+            u.speed
+        ),
     }
     .ok();
     if let Some(check) = &r.k_method {
         match (&check.flutter, &r.flutter) {
             (Some(k), Some(p)) => writeln!(
                 out,
-                "k-method:      {} (relative difference {:.1e})",
+                "k-method:      {} {} (relative difference {:.1e})",
                 short(k.speed, 7),
+                u.speed,
                 ((k.speed - p.speed) / p.speed).abs()
             ),
-            (Some(k), None) => writeln!(out, "k-method:      {}", point(k)),
-            (None, _) => writeln!(out, "k-method:      no flutter up to the highest speed"),
+            (Some(k), None) => writeln!(
+                out,
+                "k-method:      {} {} at {} rad/s, branch {}",
+                short(k.speed, 7),
+                u.speed,
+                short(k.omega, 6),
+                k.branch
+            ),
+            (None, _) => writeln!(
+                out,
+                "k-method:      no flutter up to {} {}",
+                short(vmax, 6),
+                u.speed
+            ),
         }
         .ok();
     }
@@ -109,51 +272,96 @@ fn table(r: &FlutterAnalysis) -> String {
         match &r.divergence {
             Some(d) => writeln!(
                 out,
-                "divergence:    {} (dynamic pressure {})",
+                "divergence:    {} {} (dynamic pressure {} {})",
                 short(d.speed, 6),
-                short(d.dynamic_pressure, 6)
+                u.speed,
+                short(d.dynamic_pressure, 6),
+                u.pressure
             ),
-            None => writeln!(out, "divergence:    none up to the highest speed"),
+            None => writeln!(
+                out,
+                "divergence:    none up to {} {}",
+                short(vmax, 6),
+                u.speed
+            ),
         }
         .ok();
     } else {
+        out.push_str(&wrap(
+            &format!(
+                "divergence:    no static problem with {rigid} rigid-body mode(s) in the {} case, no k-method either: see the instabilities",
+                r.case
+            ),
+            15,
+        ));
+    }
+    if r.instabilities.is_empty() {
         writeln!(
             out,
-            "divergence:    not computed: {rigid} rigid-body mode(s) take part in the {} case (the k-method is not run either)",
-            r.case
+            "instabilities: none up to {} {}",
+            short(vmax, 6),
+            u.speed
         )
         .ok();
-    }
-    // Column heads: the branch (its wind-off mode) and its wind-off frequency.
-    let cell = FREQ_WIDTH + DAMPING_WIDTH + 1;
-    let mut head1 = format!("{:>9}", "");
-    let mut head2 = format!("{:>9}", "speed");
-    for b in &r.branches {
-        let name = format!("branch {} ({} Hz)", b.branch, sig(b.wind_off_hz, 4));
-        write!(head1, " |{name:>cell$}").ok();
-        write!(head2, " |{:>FREQ_WIDTH$} {:>DAMPING_WIDTH$}", "Hz", "g").ok();
-    }
-    writeln!(out, "{head1}\n{head2}").ok();
-    let mut estimates = false;
-    for (j, v) in r.speeds.iter().enumerate() {
-        let mut row = format!("{:>9}", short(*v, 6));
-        for b in &r.branches {
-            let mark = if b.converged[j] {
-                ""
-            } else {
-                estimates = true;
-                "*"
-            };
-            write!(
-                row,
-                " |{:>FREQ_WIDTH$} {:>DAMPING_WIDTH$}",
-                sig(b.frequency_hz[j], 5),
-                damping(b, j, mark)
-            )
-            .ok();
+    } else {
+        writeln!(out, "instabilities:").ok();
+        for i in &r.instabilities {
+            out.push_str(&wrap(&instability(i, &u), 14));
         }
-        writeln!(out, "{row}").ok();
     }
+    vg_blocks(r, &mut out);
+    out
+}
+
+/// The V-g table in blocks of branches that fit [`WIDTH`].
+fn vg_blocks(r: &FlutterAnalysis, out: &mut String) {
+    let cell = FREQ_WIDTH + DAMPING_WIDTH + 3;
+    let per = ((WIDTH - SPEED_WIDTH) / cell).max(1);
+    let mut estimates = false;
+    let n = r.branches.len();
+    for (k, block) in r.branches.chunks(per).enumerate() {
+        let first = k * per + 1;
+        writeln!(
+            out,
+            "\nV-g, branches {first}-{} of {n}:",
+            first + block.len() - 1
+        )
+        .ok();
+        let mut head1 = format!("{:>SPEED_WIDTH$}", "");
+        let mut head2 = format!("{:>SPEED_WIDTH$}", "speed");
+        for b in block {
+            let name = format!("{:.w$}", b.name, w = cell - 2);
+            write!(head1, " |{name:>w$}", w = cell - 2).ok();
+            write!(head2, " |{:>FREQ_WIDTH$} {:>DAMPING_WIDTH$}", "Hz", "g").ok();
+        }
+        writeln!(out, "{head1}\n{head2}").ok();
+        for (j, v) in r.speeds.iter().enumerate() {
+            let mut row = format!("{:>SPEED_WIDTH$}", short(*v, 6));
+            for b in block {
+                let mark = if b.converged[j] {
+                    ""
+                } else {
+                    estimates = true;
+                    "*"
+                };
+                write!(
+                    row,
+                    " |{:>FREQ_WIDTH$} {:>DAMPING_WIDTH$}",
+                    sig(b.frequency_hz[j], 5),
+                    damping(b, j, mark)
+                )
+                .ok();
+            }
+            writeln!(out, "{row}").ok();
+        }
+    }
+    let u = Units::of(&r.units);
+    writeln!(
+        out,
+        "\nspeed in {}; Hz and g of each branch at each speed",
+        u.speed
+    )
+    .ok();
     if r.branches
         .iter()
         .any(|b| b.damping.iter().any(Option::is_none))
@@ -165,13 +373,11 @@ fn table(r: &FlutterAnalysis) -> String {
         .ok();
     }
     if estimates {
-        writeln!(
-            out,
-            "* quasi-steady estimate: the p-k iteration of this heavily damped root has no fixed point at that speed"
-        )
-        .ok();
+        out.push_str(&wrap(
+            "* quasi-steady estimate: the p-k iteration of this heavily damped root has no fixed point at that speed",
+            2,
+        ));
     }
-    out
 }
 
 /// The damping g of branch `b` at speed `j`, with `mark` appended; for a real root (no
@@ -181,15 +387,5 @@ fn damping(b: &Branch, j: usize, mark: &str) -> String {
         Some(0.0) => format!("0{mark}"),
         Some(g) => format!("{}{mark}", sig(g, 4)),
         None => format!("{}s{mark}", short(b.sigma[j], 3)),
-    }
-}
-
-/// `v` to `digits` significant figures without trailing zeros (`1.225`, `300`).
-fn short(v: f64, digits: usize) -> String {
-    let s = sig(v, digits);
-    if s.contains('.') && !s.contains('e') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
     }
 }

@@ -191,13 +191,60 @@ pub struct FlutterAnalysis {
 pub struct Options {
     /// Cross-check the flutter point by the k-method (only where no rigid-body mode takes
     /// part, the cantilever case). It is a verification, not needed to follow edits, and
-    /// costs more than the p-k sweep itself (Goland: about 16 ms on top of 9 ms).
+    /// costs more than the p-k sweep itself.
     pub k_method: bool,
+    /// Estimate the error of the flutter speed ([`error_estimate`]): two more p-k marches and
+    /// one more structural solve.
+    pub error_estimate: bool,
 }
 
 impl Options {
-    /// Everything: the p-k sweep and the k-method cross-check (what `wingmodes flutter` runs).
-    pub const FULL: Options = Options { k_method: true };
+    /// Everything: the p-k sweep, the k-method cross-check and the error estimate (what
+    /// `wingmodes flutter` runs).
+    pub const FULL: Options = Options {
+        k_method: true,
+        error_estimate: true,
+    };
+}
+
+/// Terms and modes added for the error estimate.
+const MORE: usize = 4;
+
+/// The estimated relative error of the flutter speed `speed` of `model` on `solution`
+/// (`docs/method.md` §"Flutter error estimate"): twice the sum of its changes with four more
+/// retained modes and with four more Ritz terms in each field, `2 (|ΔV_modes| + |ΔV_terms|)/V`.
+/// `None` when either run has no flutter point below `speed_max` (the flutter point is then not
+/// converged at all).
+pub fn error_estimate(
+    model: &Model,
+    solution: &Solution,
+    speed: f64,
+) -> Result<Option<f64>, FlutterError> {
+    let first_flutter = |m: &Model, s: &Solution| -> Result<Option<f64>, FlutterError> {
+        let modal = ModalAero::new(m, s)?;
+        Ok(p_k(&modal, &[modal.speed_max])?.flutter.map(|f| f.speed))
+    };
+    let mut more_modes = model.clone();
+    if let Some(a) = more_modes.aero.as_mut() {
+        a.modes = Some((a.modes() + MORE).min(*crate::model::FLUTTER_MODES.end()));
+    }
+    let a = solution.analysis();
+    let max = crate::model::MAX_MODES;
+    let more_terms = crate::solver::Analysis {
+        bending_modes: (a.bending_modes + MORE).min(max),
+        torsion_modes: (a.torsion_modes + MORE).min(max),
+        ..*a
+    };
+    let finer = crate::solver::solve(model, &more_terms)?;
+    let (Some(va), Some(vb)) = (
+        first_flutter(&more_modes, solution)?,
+        first_flutter(model, &finer)?,
+    ) else {
+        return Ok(None);
+    };
+    Ok(Some(
+        2.0 * ((va - speed).abs() + (vb - speed).abs()) / speed,
+    ))
 }
 
 /// The flutter analysis of one solved model (`solution` solved from `model`; its case is the
@@ -271,6 +318,13 @@ pub fn analyze_with(
             });
         }
     }
+    let mut flutter = pk.flutter;
+    if options.error_estimate
+        && let Some(f) = flutter.as_mut()
+        && !f.unstable_from_rest
+    {
+        f.error_estimate = error_estimate(model, solution, f.speed)?;
+    }
     let analysis = solution.analysis();
     Ok(FlutterAnalysis {
         model: model.name.clone(),
@@ -278,7 +332,7 @@ pub fn analyze_with(
         case: analysis.case,
         method: METHOD,
         density: modal.density,
-        flutter: pk.flutter,
+        flutter,
         divergence,
         speeds: pk.speeds,
         branches: pk.branches,

@@ -198,7 +198,8 @@ impl Branch {
 }
 
 /// The flutter point. Serialized as in `wingmodes flutter --json`: `speed`, `omega_rad_s`,
-/// `frequency_hz`, `reduced_frequency`, `branch`, then `unstable_from_rest`.
+/// `frequency_hz`, `reduced_frequency`, `branch`, then `unstable_from_rest` and
+/// `error_estimate`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FlutterPoint {
     pub speed: f64,
@@ -213,6 +214,10 @@ pub struct FlutterPoint {
     /// The branch is unstable at every speed down to `speed`, the lowest one examined: it is
     /// unstable from rest, and `speed` is not a crossing.
     pub unstable_from_rest: bool,
+    /// The estimated relative error of `speed` from the truncation of the modal basis and of
+    /// the Ritz terms (`docs/method.md` §"Flutter error estimate"); `None` where it was not
+    /// computed (the default analysis) or cannot be (no flutter point with more modes).
+    pub error_estimate: Option<f64>,
     /// The position of that branch in [`PkResult::branches`] (0-based).
     #[serde(skip)]
     pub index: usize,
@@ -231,6 +236,7 @@ impl FlutterPoint {
             reduced_frequency: omega * modal.b_ref / speed,
             branch: modal.mode_numbers[index],
             unstable_from_rest: false,
+            error_estimate: None,
             index,
             wind_off_omega: modal.omega[index],
         }
@@ -1061,10 +1067,12 @@ impl<'a> Solver<'a> {
             .filter(|c| c.real && c.p.re > tol)
             .collect();
         for c in unstable {
-            if roots
-                .iter()
-                .any(|r| r.real && (r.p.re - c.p.re).abs() <= 1e-6 * self.scale.max(c.p.re))
-            {
+            let held = |r: &Root| {
+                r.real
+                    && (r.p.re - c.p.re).abs() <= 1e-6 * c.p.re + 1e-12 * self.scale
+                    && mac(&r.x, &c.x) > 0.9
+            };
+            if roots.iter().any(held) {
                 continue;
             }
             // A branch on exactly zero holds the free airplane's altitude root, which stays

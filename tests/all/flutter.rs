@@ -217,9 +217,11 @@ fn k_method_agrees_with_p_k_on_goland() {
     let r = flutter::analyze(&model, &s).unwrap();
     assert!(r.k_method.is_none());
     assert_eq!(r.flutter, Some(a));
+    assert!(full.flutter.unwrap().error_estimate.is_some());
     assert_eq!(
         FlutterAnalysis {
             k_method: None,
+            flutter: Some(a),
             ..full
         },
         r

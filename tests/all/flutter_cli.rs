@@ -93,9 +93,15 @@ fn json_follows_the_contract() {
             "frequency_hz",
             "reduced_frequency",
             "branch",
-            "unstable_from_rest"
+            "unstable_from_rest",
+            "error_estimate"
         ]
     );
+    // Never flattering against a converged run (N = M = 24, 40 modes: 137.2571395 m/s).
+    let e = f["error_estimate"].as_f64().unwrap();
+    let converged = 137.257_139_5;
+    let err = (f["speed"].as_f64().unwrap() - converged).abs() / converged;
+    assert!(e >= err && e < 1e-5, "estimate {e:e}, error {err:e}");
     // `docs/reference-cases.md` §"Goland wing", through the command line.
     assert_rel(f["speed"].as_f64().unwrap(), 137.2, 0.01, "flutter speed");
     assert_rel(f["omega_rad_s"].as_f64().unwrap(), 70.0, 0.015, "flutter ω");
@@ -245,20 +251,47 @@ fn csv_has_a_row_per_speed_and_branch() {
     }
 }
 
+/// The first line starting with `prefix`.
+fn line<'a>(text: &'a str, prefix: &str) -> &'a str {
+    text.lines()
+        .find(|l| l.starts_with(prefix))
+        .unwrap_or_else(|| panic!("no line {prefix:?} in\n{text}"))
+}
+
 #[test]
-fn table_lists_the_flutter_and_divergence_points_first() {
+fn table_lists_the_instabilities_first_with_units() {
     let out = stdout(&wingmodes(&["flutter", "models/goland_wing.yaml"]));
-    let lines: Vec<&str> = out.lines().collect();
-    assert!(lines[0].starts_with("model: Goland wing"));
-    assert!(lines[3].starts_with("flutter (p-k): 137.2"), "{}", lines[3]);
-    assert!(lines[3].contains("branch 2"), "{}", lines[3]);
-    assert!(lines[4].starts_with("k-method:      137.2"), "{}", lines[4]);
-    assert!(lines[5].starts_with("divergence:    252.6"), "{}", lines[5]);
-    assert!(lines[7].trim_start().starts_with("speed |"));
-    // Then a row per speed, each with every branch's frequency and damping.
-    let rows: Vec<&&str> = lines[8..].iter().take_while(|l| l.contains('|')).collect();
-    assert_eq!(rows.len(), 200);
-    assert!(rows.iter().all(|r| r.matches('|').count() == 8));
+    assert!(out.starts_with("model: Goland wing"));
+    let f = line(&out, "flutter (p-k):");
+    // `docs/reference-cases.md` §"Goland wing", with its unit and its error estimate.
+    assert!(f.starts_with("flutter (p-k): 137.2573 m/s ± "), "{f}");
+    assert!(
+        f.contains("at 70.0728 rad/s (11.1524 Hz), k = 0.46682"),
+        "{f}"
+    );
+    assert!(
+        out.contains("               branch 2 T 15.25 Hz\n"),
+        "{out}"
+    );
+    assert!(line(&out, "k-method:").starts_with("k-method:      137.2573 m/s"));
+    assert_eq!(
+        line(&out, "divergence:"),
+        "divergence:    252.665 m/s (dynamic pressure 39101.7 Pa)"
+    );
+    assert!(line(&out, "aero:").contains("density 1.225 kg/m³"));
+    assert!(out.contains("\ninstabilities:\n  flutter     137.2573 m/s at 70.0728 rad/s"));
+    assert!(out.contains("\n  divergence  252.6648 m/s, q = 39101.7 Pa, branch 1 B 7.664 Hz\n"));
+    // The V-g table in blocks of three branches, a row per speed in each.
+    let blocks: Vec<&str> = out.split("\nV-g, branches ").skip(1).collect();
+    assert_eq!(blocks.len(), 3);
+    for (i, b) in blocks.iter().enumerate() {
+        let rows: Vec<&str> = b.lines().skip(3).take_while(|l| l.contains('|')).collect();
+        assert_eq!(rows.len(), 200, "block {i}");
+        let cols = if i < 2 { 3 } else { 2 };
+        assert!(rows.iter().all(|r| r.matches('|').count() == cols));
+    }
+    assert!(blocks[0].starts_with("1-3 of 8:"));
+    assert!(out.contains("speed in m/s"));
     let free = stdout(&wingmodes(&[
         "flutter",
         "models/goland_wing.yaml",
@@ -266,10 +299,70 @@ fn table_lists_the_flutter_and_divergence_points_first() {
         "antisymmetric",
     ]));
     assert!(
-        free.contains("divergence:    not computed: 1 rigid-body mode(s)"),
+        line(&free, "divergence:").contains("1 rigid-body mode(s)"),
         "{free}"
     );
     assert!(!free.contains("k-method:"));
+    assert!(free.contains("1 roll"));
+}
+
+#[test]
+fn every_line_fits_80_columns_in_every_case_and_unit_system() {
+    let dir = tempfile::tempdir().unwrap();
+    // The transport wing with aero data, in in-lb-s.
+    let mut t = transport_with_aero();
+    t.aero.as_mut().unwrap().speed_points = Some(20);
+    let tp = dir.path().join("transport.yaml");
+    std::fs::write(&tp, t.to_yaml()).unwrap();
+    for (path, units) in [
+        (model_path("goland_wing.yaml"), ["m/s", "kg/m³"]),
+        (tp, ["in/s", "lb·s²/in⁴"]),
+    ] {
+        for case in ["cantilever", "symmetric", "antisymmetric"] {
+            let out = stdout(&wingmodes(&[
+                "flutter",
+                path.to_str().unwrap(),
+                "--case",
+                case,
+            ]));
+            for l in out.lines() {
+                assert!(
+                    l.chars().count() <= 80,
+                    "{case}: {} columns: {l}",
+                    l.chars().count()
+                );
+            }
+            for u in units {
+                assert!(out.contains(u), "{case}: no {u}");
+            }
+        }
+    }
+}
+
+#[test]
+fn unstable_from_rest_is_never_none() {
+    let text = std::fs::read_to_string(model_path("goland_wing.yaml"))
+        .unwrap()
+        .replace("sweep_deg: 0", "sweep_deg: -80");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("forward.yaml");
+    std::fs::write(&path, text).unwrap();
+    let out = stdout(&wingmodes(&["flutter", path.to_str().unwrap()]));
+    let f = line(&out, "flutter (p-k):");
+    assert!(f.contains("unstable from rest, branch 1 B 7.664 Hz"), "{f}");
+    assert!(!f.contains("none"), "{f}");
+    let free = stdout(&wingmodes(&[
+        "flutter",
+        "models/goland_wing.yaml",
+        "--case",
+        "symmetric",
+        "--json",
+    ]));
+    let v: serde_json::Value = serde_json::from_str(free.trim()).unwrap();
+    let first = &v["instabilities"][0];
+    assert_eq!(first["kind"], "static");
+    assert_eq!(first["mode"], "pitch");
+    assert_eq!(first["unstable_from_rest"], true);
 }
 
 #[test]

@@ -11,6 +11,12 @@ use wingmodes::flutter::{self, FlutterWarning, ModalAero, Options};
 use wingmodes::model::Aero;
 use wingmodes::{Analysis, Case, Coupling, Model, Solution, solve};
 
+/// The p-k analysis with the k-method cross-check, without the error estimate.
+const CHECKED: Options = Options {
+    k_method: true,
+    error_estimate: false,
+};
+
 /// Random wings analysed.
 const WINGS: u64 = 12;
 
@@ -58,8 +64,8 @@ fn random_wings_flutter_where_their_branches_say_and_nowhere_else() {
     let mut fluttered = 0;
     for seed in 0..WINGS {
         let (m, s) = random_aero_wing(seed);
-        let r = flutter::analyze_with(&m, &s, &Options::FULL)
-            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let r =
+            flutter::analyze_with(&m, &s, &CHECKED).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
         let modal = ModalAero::new(&m, &s).unwrap();
         let tol = 1e-9 * modal.omega_scale();
         // Unstable anywhere in the table: an instability at or below that speed.

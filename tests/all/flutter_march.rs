@@ -12,6 +12,12 @@ use wingmodes::flutter::{
 use wingmodes::model::Aero;
 use wingmodes::{Analysis, Case, Coupling, Model, Solution, solve};
 
+/// The p-k analysis with the k-method cross-check, without the error estimate.
+const CHECKED: Options = Options {
+    k_method: true,
+    error_estimate: false,
+};
+
 /// `docs/reference-cases.md` §"Goland wing": the computed flutter point of the default model.
 const GOLAND_VF: f64 = 137.2573;
 const GOLAND_WF: f64 = 70.0728;
@@ -29,7 +35,7 @@ fn with_aero(model: &Model, edit: impl Fn(&mut Aero)) -> Model {
 }
 
 fn full(model: &Model, s: &Solution) -> FlutterAnalysis {
-    flutter::analyze_with(model, s, &Options::FULL).unwrap_or_else(|e| panic!("{e}"))
+    flutter::analyze_with(model, s, &CHECKED).unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]

@@ -5,33 +5,9 @@
 
 use crate::model::{Field, FuselageField, PointMassField, StationField, SuspensionField};
 
-/// A consistent system of units.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum System {
-    /// Inch, pound (force), second: mass in lb·s²/in.
-    InLbS,
-    /// Foot, slug, second: force in lb.
-    FtSlugS,
-    /// Metre, kilogram, second: force in N.
-    Si,
-}
+pub use crate::units::UnitSystem as System;
 
 impl System {
-    /// The system a `units` label names, if it is one of the known ones.
-    pub fn of(label: &str) -> Option<System> {
-        let l = label.trim().to_ascii_lowercase();
-        let first = l
-            .split(|c: char| c.is_whitespace() || c == '(' || c == ',')
-            .next()
-            .unwrap_or("");
-        match first {
-            "in-lb-s" | "in-lbf-s" => Some(System::InLbS),
-            "ft-slug-s" | "ft-lb-s" | "ft-lbf-s" => Some(System::FtSlugS),
-            "si" | "n-m-kg" | "m-kg-s" | "n-m-kg-s" | "m-n-kg" => Some(System::Si),
-            _ => None,
-        }
-    }
-
     /// (length, force, mass, mass per length, mass·length, mass·length², force·length²,
     /// force per length)
     fn names(self) -> [&'static str; 8] {
