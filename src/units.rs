@@ -15,8 +15,8 @@ pub fn omega(hz: f64) -> f64 {
     hz * TAU
 }
 
-/// A consistent system of units that a model's `units` label names (`docs/method.md`
-/// §"Units"): `in-lb-s`, `ft-slug-s`, or SI (also `N-m-kg`, `m-kg-s`, and `SI (m, kg, s)` as
+/// A consistent system of units that a model's `units` label names
+/// (`docs/method.md` §"Units"): `in-lb-s`, `ft-slug-s`, or SI (also `N-m-kg`, `m-kg-s`, and `SI (m, kg, s)` as
 /// the Goland wing writes it). Any other label (`nondimensional`, none) names no system: the
 /// inputs are only required to be consistent, and a unit would be a guess.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

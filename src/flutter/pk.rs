@@ -1,7 +1,7 @@
 //! The p-k method (Hassig 1971): the roots of the p-k equation at one speed, their
 //! continuation in speed by an adaptive march, the output table sampled from that march, and
-//! every instability on it refined by a bracketing root finder (`docs/method.md` §"p-k
-//! method", §"Adaptive march", §"Instabilities").
+//! every instability on it refined by a bracketing root finder (`docs/method.md` §"p-k method",
+//! `docs/method.md` §"Adaptive march", `docs/method.md` §"Instabilities").
 //!
 //! At speed `V` each branch is a root `p = σ + iω` of
 //!

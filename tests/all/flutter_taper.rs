@@ -1,5 +1,5 @@
-//! The same wing written differently gives the same flutter answer (`docs/reference-cases.md`
-//! §"Flutter checks"): one linear taper of the chord, or of the elastic axis, described by 2,
+//! The same wing written differently gives the same flutter answer
+//! (`docs/reference-cases.md` §"Flutter checks"): one linear taper of the chord, or of the elastic axis, described by 2,
 //! 3, 11 or 21 stations gives the same flutter and divergence speeds to 1e-9. The structure is
 //! uniform (the same in every description), so only the aerodynamic data varies between the
 //! rows, and the strips must read it through the station table as the structure does.
