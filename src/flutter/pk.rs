@@ -64,9 +64,13 @@ use crate::units;
 /// An oscillatory root whose frequency falls below this fraction of the frequency scale is a
 /// real root.
 const OMEGA_MIN: f64 = 1e-7;
-/// Newton converges when the root moves less than this fraction of the frequency scale: on the
-/// march, and (tighter) while refining a crossing.
+/// Newton stops after a step that moved the root by less than this fraction of the frequency
+/// scale: on the march and the table, and (tighter) while refining a crossing.
 const GRID_TOL: f64 = 1e-9;
+/// Or, for the table's speeds, after a step below this fraction that is also below 1 % of the
+/// step before it: the iteration is then converging quadratically from a close start, and the
+/// error left is of the order of the square of the step (about 1e-10 of the scale).
+const QUADRATIC_TOL: f64 = 1e-5;
 const REFINE_TOL: f64 = 1e-12;
 const NEWTON_MAX_ITERATIONS: usize = 60;
 /// Lowest MAC between a branch's eigenvector and its own at the previous speed for the
@@ -404,6 +408,8 @@ pub(crate) struct Solver<'a> {
     /// `g_j ω_j²`: the imaginary part of the structural stiffness of each mode.
     g: Vec<f64>,
     damped: bool,
+    /// Solving the table's speeds ([`Self::sample`]).
+    sampling: bool,
     stats: PkStats,
     warnings: Vec<PkWarning>,
     // Workspace of the Newton iteration.
@@ -439,6 +445,7 @@ impl<'a> Solver<'a> {
             tol: GRID_TOL * scale,
             floor: FLOOR * lowest,
             damped: g.iter().any(|&x| x != 0.0),
+            sampling: false,
             g,
             stats: PkStats::default(),
             warnings: Vec::new(),
@@ -557,6 +564,16 @@ impl<'a> Solver<'a> {
         x /= C64::new(norm, 0.0);
         let c = x.clone();
         let one = C64::new(1.0, 0.0);
+        let mut last = f64::INFINITY;
+        // For the table's speeds (started from the march's own roots, interpolated) and the
+        // march's oscillating roots; not for the march's real roots (near-defective pairs
+        // converge linearly) nor while refining (near a coalescence of roots the square of the
+        // step is no bound).
+        let quadratic = if self.sampling || (!real && tol >= self.tol) {
+            QUADRATIC_TOL * self.scale
+        } else {
+            tol
+        };
         for _ in 0..NEWTON_MAX_ITERATIONS {
             let omega = if real { 0.0 } else { p.im };
             if !real && omega < self.omega_min {
@@ -605,7 +622,10 @@ impl<'a> Solver<'a> {
             if !(p.re.is_finite() && p.im.is_finite()) {
                 return None;
             }
-            if dp.norm_sqr() <= tol * tol {
+            let step = dp.norm();
+            let done = step <= tol || (step <= quadratic && step <= 1e-2 * last);
+            last = step;
+            if done {
                 let norm = x.norm();
                 if !(norm > 0.0 && norm.is_finite()) {
                     return None;
@@ -1061,20 +1081,26 @@ impl<'a> Solver<'a> {
             return Ok(moved);
         }
         let tol = SIGMA_TOL * self.scale;
-        let unstable: Vec<Root> = self
-            .candidates(v, 0.0)?
-            .into_iter()
-            .filter(|c| c.real && c.p.re > tol)
-            .collect();
-        for c in unstable {
-            let held = |r: &Root| {
-                r.real
-                    && (r.p.re - c.p.re).abs() <= 1e-6 * c.p.re + 1e-12 * self.scale
-                    && mac(&r.x, &c.x) > 0.9
-            };
-            if roots.iter().any(held) {
+        let unstable = self.unstable_real_eigenvalues(v)?;
+        for p in unstable {
+            // Held already (by value alone: the eigenvector is only computed for a root that
+            // may be free).
+            if roots
+                .iter()
+                .any(|r| r.real && (r.p.re - p).abs() <= 1e-6 * p + 1e-12 * self.scale)
+            {
                 continue;
             }
+            let (d, e) = self.modal.pk_matrices(v, 0.0);
+            let Some(x) = null_vector(&self.pencil(&d, &e, C64::new(p, 0.0), true)) else {
+                continue;
+            };
+            let c = Root {
+                p: C64::new(p, 0.0),
+                x,
+                real: true,
+                converged: false,
+            };
             // A branch on exactly zero holds the free airplane's altitude root, which stays
             // where it is: the root goes to the other member of a split pair first.
             let key = |b: usize| (roots[b].p.re != 0.0, mac(&roots[b].x, &c.x));
@@ -1095,6 +1121,29 @@ impl<'a> Solver<'a> {
             }
         }
         Ok(moved)
+    }
+
+    /// The real eigenvalues above the neutral band of the quasi-steady state-space matrix at
+    /// `v`: the unstable real roots.
+    fn unstable_real_eigenvalues(&self, v: f64) -> Result<Vec<f64>, FlutterError> {
+        let n = self.modal.n();
+        let s = self.scale;
+        let (d, e) = self.modal.pk_matrices(v, 0.0);
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+            for j in 0..n {
+                a[(n + i, j)] = -e[(i, j)] / (s * s);
+                a[(n + i, n + j)] = -d[(i, j)] / s;
+            }
+        }
+        let tol = SIGMA_TOL * s;
+        Ok(eigenvalues_real(a, "p-k state-space matrix")?
+            .into_iter()
+            .map(|l| l * s)
+            .filter(|p| p.im.abs() <= self.omega_min && p.re > tol)
+            .map(|p| p.re)
+            .collect())
     }
 
     /// The roots at `v` from the march `trace` (which reaches at least `v`): Newton from the
@@ -1131,8 +1180,10 @@ impl<'a> Solver<'a> {
                     start.p.im = 0.0;
                 }
                 let root = if same_kind && !b.reseated[br] {
-                    self.newton(v, &start)
-                        .filter(|r| r.real == ra.real && mac(&start.x, &r.x) >= MAC_STEP)
+                    self.sampling = true;
+                    let r = self.newton(v, &start);
+                    self.sampling = false;
+                    r.filter(|r| r.real == ra.real && mac(&start.x, &r.x) >= MAC_STEP)
                 } else {
                     None
                 };
@@ -1157,7 +1208,11 @@ impl<'a> Solver<'a> {
                 self.reassign(v, &a.roots, &starts, keep)?
             };
             if self.continues(&a.roots, &roots, false) {
-                self.claim_unstable_real_roots(v, &mut roots)?;
+                // Between two states whose unstable real roots are on branches, the
+                // interpolated roots are too; where the march moved a branch onto one, check.
+                if b.reseated.iter().any(|&x| x) {
+                    self.claim_unstable_real_roots(v, &mut roots)?;
+                }
                 self.stats.samples_direct += 1;
                 return Ok(roots);
             }

@@ -14,7 +14,7 @@ use ratatui::widgets::canvas::{Canvas, Context, Line as CLine};
 use ratatui::widgets::{Paragraph, Wrap};
 
 use super::Theme;
-use crate::flutter::{Branch, FlutterAnalysis};
+use crate::flutter::{Branch, FlutterAnalysis, InstabilityKind};
 use crate::tui::app::App;
 use crate::tui::format::freq;
 use crate::units::hz;
@@ -80,18 +80,31 @@ pub fn status_text(app: &App) -> Option<String> {
         Err(_) => "flutter: no analysis".to_string(),
         Ok(a) => {
             let unit = speed_unit(&a.units);
-            match a.flutter {
-                Some(p) => {
+            let first = a.instabilities.first();
+            match (first, a.flutter) {
+                // The first instability is not flutter (a static one, or divergence first):
+                // it is what the status says.
+                (Some(i), _) if i.kind != InstabilityKind::Flutter || i.unstable_from_rest => {
+                    if i.unstable_from_rest {
+                        format!("{} unstable from rest ({})", i.kind.as_str(), i.branch_name)
+                    } else {
+                        format!("{} {}", i.kind.as_str(), with_unit(i.speed, unit))
+                    }
+                }
+                (_, Some(p)) => {
                     let delta = match app.baseline_flutter() {
                         Some(Some(b)) if b > 0.0 => {
-                            format!(" ({:+.1}%)", (p.speed - b) / b * 100.0)
+                            // A change that rounds to zero is +0.0 %, whatever its sign.
+                            let d = (p.speed - b) / b * 100.0;
+                            let d = if d.abs() < 0.05 { 0.0 } else { d };
+                            format!(" ({d:+.1}%)")
                         }
                         Some(None) => " (baseline: none)".to_string(),
                         _ => String::new(),
                     };
                     format!("flutter {}{delta}", with_unit(p.speed, unit))
                 }
-                None => {
+                _ => {
                     let vmax = a.speeds.last().copied().unwrap_or(0.0);
                     format!("no flutter below {}", with_unit(vmax, unit))
                 }
@@ -449,7 +462,22 @@ fn summary(a: &FlutterAnalysis, unit: Option<&str>, rad: bool, width: usize) -> 
     let vmax = a.speeds.last().copied().unwrap_or(0.0);
     // (priority, text), in display order.
     let mut parts: Vec<(u8, String)> = Vec::new();
+    if let Some(i) = a
+        .instabilities
+        .iter()
+        .find(|i| i.kind == InstabilityKind::Static)
+    {
+        let at = if i.unstable_from_rest {
+            "from rest".to_string()
+        } else {
+            with_unit(i.speed, unit)
+        };
+        parts.push((0, format!("static {at} ({})", i.branch_name)));
+    }
     match a.flutter {
+        Some(p) if p.unstable_from_rest => {
+            parts.push((0, format!("flutter from rest (branch {})", p.branch)))
+        }
         Some(p) => {
             parts.push((0, format!("flutter {}", with_unit(p.speed, unit))));
             let fr = if rad {
@@ -551,7 +579,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         vmax,
         flutter: a
             .flutter
-            .filter(|p| p.speed.is_finite())
+            .filter(|p| p.speed.is_finite() && !p.unstable_from_rest)
             .map(|p| (p.speed, format!("F {}", speed(p.speed)))),
         divergence: a
             .divergence
