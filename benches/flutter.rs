@@ -41,6 +41,9 @@ fn transport() -> Model {
         speed_points: None,
         lift_slope: None,
         modes: None,
+        structural_damping: None,
+        speed_of_sound: None,
+        conditions: Vec::new(),
     });
     m.validate().expect("valid");
     m

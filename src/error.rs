@@ -79,6 +79,26 @@ pub enum Rule {
     PitchInertia { min: f64 },
     /// The model has some mass somewhere.
     SomeMass,
+    /// A structural damping `g` between 0 and 1.
+    DampingRange,
+    /// A list that needs at least one value.
+    NonEmpty,
+    /// A flight condition gives an altitude or a density, one of them.
+    AltitudeOrDensity,
+    /// An altitude of the standard atmosphere as tabulated here: 0 to 20 km.
+    AltitudeRange,
+    /// An altitude needs a model in a known unit system (to give ISA's density in it).
+    AltitudeNeedsUnits,
+    /// A speed of sound belongs to a condition given by its density.
+    SoundWithDensity,
+    /// The highest speed is beyond the Mach number where the compressibility correction is
+    /// refused.
+    MachLimit {
+        mach: f64,
+        limit: f64,
+        speed_of_sound: f64,
+        max_speed: f64,
+    },
 }
 
 /// A field that breaks a rule of the schema: `stations[2].x: x must not decrease (got 0.4
@@ -179,6 +199,38 @@ impl fmt::Display for Reason<'_> {
             Rule::SomeMass => write!(
                 f,
                 "the model has no mass at all: give the stations m > 0, or add point masses or a fuselage mass"
+            ),
+            Rule::DampingRange => write!(
+                f,
+                "must lie between 0 and 1 (g = 2 x the damping ratio; got {got})"
+            ),
+            Rule::NonEmpty => write!(f, "needs at least one value"),
+            Rule::AltitudeOrDensity => write!(
+                f,
+                "gives either an altitude (m, ISA) or a density, exactly one of them"
+            ),
+            Rule::AltitudeRange => write!(
+                f,
+                "must lie between 0 and 20000 m, the standard atmosphere as tabulated here (got {got})"
+            ),
+            Rule::AltitudeNeedsUnits => write!(
+                f,
+                "needs the model's units to be SI, in-lb-s or ft-slug-s, to give the standard atmosphere in them"
+            ),
+            Rule::SoundWithDensity => write!(
+                f,
+                "goes with a condition's density (an altitude has its own speed of sound)"
+            ),
+            Rule::MachLimit {
+                mach,
+                limit,
+                speed_of_sound,
+                max_speed,
+            } => write!(
+                f,
+                "reaches Mach {mach:.3} normal to the elastic axis at the speed of sound {}, beyond {limit}, where the Prandtl-Glauert correction is refused: at most {} (got {got})",
+                num(speed_of_sound),
+                num(max_speed)
             ),
         }
     }

@@ -51,6 +51,7 @@
 //! | [`basis`] | cantilever bending and torsion functions (stable to N = 40) |
 //! | [`quadrature`] | Gauss–Legendre rules sized to the highest wavenumber |
 //! | [`assembly`] | full `M`, `K` over `(a0, ā0, a1..aN, b0, b1..bM)` |
+//! | [`atmosphere`] | the standard atmosphere (ISA 1976) to 20 km, in the model's units |
 //! | [`assignment`] | the optimal one-to-one assignment (Kuhn–Munkres) for mode tracking and flutter branches |
 //! | [`boundary`] | the maps `q = T r` for each case and coupling |
 //! | [`eigen`] | the generalized symmetric eigenproblem |
@@ -71,6 +72,7 @@
 
 pub mod assembly;
 pub mod assignment;
+pub mod atmosphere;
 pub mod basis;
 pub mod boundary;
 pub mod convergence;

@@ -229,6 +229,24 @@ pub struct FlutterArgs {
     /// Print CSV (one row per speed and branch) instead of a table.
     #[arg(long)]
     pub csv: bool,
+    /// Flight conditions by air density, in the model's units, comma-separated
+    /// (1.225,0.7361): one flutter result per density, in place of the model's conditions.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        conflicts_with = "altitude",
+        value_name = "LIST"
+    )]
+    pub density: Vec<f64>,
+    /// Flight conditions by altitude of the standard atmosphere (ISA 1976), metres from 0 to
+    /// 20000, comma-separated (0,5000,11000): density and, for a compressible model, speed of
+    /// sound in the model's units, which must be SI, in-lb-s or ft-slug-s.
+    #[arg(long, value_delimiter = ',', value_name = "LIST")]
+    pub altitude: Vec<f64>,
+    /// With --json: the logarithmic sensitivities (p/V)(dV/dp) of the first instability's
+    /// speed to every station, point-mass and fuselage value.
+    #[arg(long, requires = "json")]
+    pub sensitivities: bool,
 }
 
 #[derive(Args, Debug)]

@@ -221,3 +221,194 @@ pub fn of_mode(model: &Model, sol: &Solution, i: usize) -> Option<Sensitivities>
     s.fuselage_roll_inertia += 0.0;
     Some(s)
 }
+
+/// The values of a model that the flutter sensitivities are taken to, in one flat order
+/// ([`parameter_forms`]): for each station m, me, Im, EI, GJ; for each point mass its mass,
+/// me, Im and position x; the fuselage's mass (its offset held), offset e, pitch and roll
+/// inertia; the suspension spring's stiffness.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Parameters {
+    pub stations: usize,
+    pub point_masses: usize,
+}
+
+/// How far either side of a point mass its one-sided slopes are taken (in ξ).
+const POSITION_SIDE: f64 = 1e-9;
+
+/// Values per station and per point mass in [`Parameters`]' order.
+pub const PER_STATION: usize = 5;
+pub const PER_POINT_MASS: usize = 4;
+
+impl Parameters {
+    pub fn of(model: &Model) -> Parameters {
+        Parameters {
+            stations: model.stations.len(),
+            point_masses: model.point_masses.len(),
+        }
+    }
+
+    /// How many values in all.
+    pub fn len(&self) -> usize {
+        PER_STATION * self.stations + PER_POINT_MASS * self.point_masses + 5
+    }
+
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Index of station `i`'s value `j` (0 m, 1 me, 2 Im, 3 EI, 4 GJ).
+    pub fn station(&self, i: usize, j: usize) -> usize {
+        PER_STATION * i + j
+    }
+
+    /// Index of point mass `i`'s value `j` (0 mass, 1 me, 2 Im, 3 x).
+    pub fn point_mass(&self, i: usize, j: usize) -> usize {
+        PER_STATION * self.stations + PER_POINT_MASS * i + j
+    }
+
+    /// Index of the fuselage's value `j` (0 mass, 1 e, 2 pitch inertia, 3 roll inertia).
+    pub fn fuselage(&self, j: usize) -> usize {
+        PER_STATION * self.stations + PER_POINT_MASS * self.point_masses + j
+    }
+
+    /// Index of the spring's stiffness.
+    pub fn spring(&self) -> usize {
+        self.fuselage(4)
+    }
+
+    /// Whether value `idx` is a stiffness (it enters K; the others enter M).
+    pub fn is_stiffness(&self, idx: usize) -> bool {
+        (idx < PER_STATION * self.stations && idx % PER_STATION >= 3) || idx == self.spring()
+    }
+
+    /// The value of parameter `idx` in `model`.
+    pub fn value(&self, model: &Model, idx: usize) -> f64 {
+        let ns = PER_STATION * self.stations;
+        let np = ns + PER_POINT_MASS * self.point_masses;
+        if idx < ns {
+            let s = &model.stations[idx / PER_STATION];
+            [s.m, s.me, s.im, s.ei, s.gj][idx % PER_STATION]
+        } else if idx < np {
+            let p = &model.point_masses[(idx - ns) / PER_POINT_MASS];
+            [p.mass, p.me, p.im, p.x][(idx - ns) % PER_POINT_MASS]
+        } else {
+            let f = &model.fuselage;
+            [
+                f.mass,
+                f.e,
+                f.pitch_inertia,
+                f.roll_inertia,
+                model.suspension.stiffness,
+            ][idx - np]
+        }
+    }
+}
+
+/// `uᵀ (∂M/∂p) v` for every mass value `p` and `uᵀ (∂K/∂p) v` for every stiffness value, in
+/// [`Parameters`]' order, for complex vectors of the solution's generalized coordinates (the
+/// derivative of the energies' bilinear form, the basis held fixed;
+/// `docs/method.md` §"Flutter sensitivities"). The same quadrature, hat functions and terms as [`of_mode`].
+pub fn parameter_forms(
+    model: &Model,
+    sol: &Solution,
+    u: &nalgebra::DVector<nalgebra::Complex<f64>>,
+    v: &nalgebra::DVector<nalgebra::Complex<f64>>,
+) -> Vec<nalgebra::Complex<f64>> {
+    use nalgebra::Complex;
+    type C = Complex<f64>;
+    let pars = Parameters::of(model);
+    let mut out = vec![C::new(0.0, 0.0); pars.len()];
+    let layout = sol.layout();
+    let (nd, nt) = (layout.n_deflection(), layout.n_twist());
+    let split =
+        |w: &nalgebra::DVector<C>| (w.rows(0, nd).into_owned(), w.rows(nd, nt).into_owned());
+    let ((ud, ut), (vd, vt)) = (split(u), split(v));
+    let sampled = sol.sampled();
+    let [y, y2, p, p1] = sampled.columns();
+    let real = |m: &nalgebra::DMatrix<f64>| m.map(|x| C::new(x, 0.0));
+    let (yc, y2c, pc, p1c) = (real(y), real(y2), real(p), real(p1));
+    let (uy, uy2, up, up1) = (&yc * &ud, &y2c * &ud, &pc * &ut, &p1c * &ut);
+    let (vy, vy2, vp, vp1) = (&yc * &vd, &y2c * &vd, &pc * &vt, &p1c * &vt);
+    let rule = sampled.rule();
+    let l = model.semispan;
+    let table = model.table();
+    let f = |c: usize| -> [C; 5] {
+        [
+            uy[c] * vy[c] * l,
+            (uy[c] * vp[c] + up[c] * vy[c]) * l,
+            up[c] * vp[c] * l,
+            uy2[c] * vy2[c] / (l * l * l),
+            up1[c] * vp1[c] / l,
+        ]
+    };
+    for k in 0..model.stations.len() {
+        // The product weights of station k's hat function, as in `of_mode`.
+        let (start, hat) = rule.hat_weights(&table, k);
+        for (i, h) in hat.iter().enumerate() {
+            for (j, fj) in f(start + i).into_iter().enumerate() {
+                out[pars.station(k, j)] += fj * *h;
+            }
+        }
+    }
+    let basis = sol.basis();
+    let mut yr = vec![Jet::default(); nd];
+    let mut pr = vec![Jet::default(); nt];
+    let dot = |jets: &[Jet], w: &nalgebra::DVector<C>, d: bool| -> C {
+        jets.iter()
+            .zip(w.iter())
+            .map(|(j, c)| *c * if d { j.d1 } else { j.v })
+            .sum()
+    };
+    for (i, pm) in model.point_masses.iter().enumerate() {
+        basis.deflection_row(pm.x, &mut yr);
+        basis.twist_row(pm.x, &mut pr);
+        let (uy, up, vy, vp) = (
+            dot(&yr, &ud, false),
+            dot(&pr, &ut, false),
+            dot(&yr, &vd, false),
+            dot(&pr, &vt, false),
+        );
+        out[pars.point_mass(i, 0)] = uy * vy;
+        out[pars.point_mass(i, 1)] = uy * vp + up * vy;
+        out[pars.point_mass(i, 2)] = up * vp;
+        // The position: the enriched basis has its own break at the mass (the twist under a
+        // torque there has a kink), where the slope of the energy differs on either side; the
+        // derivative is the mean of the two one-sided ones (what a move either way gives on
+        // average, and a central difference measures).
+        let mut slope = C::new(0.0, 0.0);
+        for side in [-1.0, 1.0] {
+            let x = (pm.x + side * POSITION_SIDE).clamp(0.0, 1.0);
+            basis.deflection_row(x, &mut yr);
+            basis.twist_row(x, &mut pr);
+            let (uy1, up1, vy1, vp1) = (
+                dot(&yr, &ud, true),
+                dot(&pr, &ut, true),
+                dot(&yr, &vd, true),
+                dot(&pr, &vt, true),
+            );
+            slope += (uy1 * vy + uy * vy1) * pm.mass
+                + (uy1 * vp + uy * vp1 + up1 * vy + up * vy1) * pm.me
+                + (up1 * vp + up * vp1) * pm.im;
+        }
+        out[pars.point_mass(i, 3)] = slope * 0.5;
+    }
+    let [h, theta, roll] = root_functionals(model, layout);
+    let at = |sp: &Vec<(usize, f64)>, w: &nalgebra::DVector<C>| -> C {
+        sp.iter().map(|&(i, c)| w[i] * c).sum()
+    };
+    let (uh, uth, uro) = (at(&h, u), at(&theta, u), at(&roll, u));
+    let (vh, vth, vro) = (at(&h, v), at(&theta, v), at(&roll, v));
+    let fus = &model.fuselage;
+    out[pars.fuselage(0)] = uh * vh + (uh * vth + uth * vh) * fus.e;
+    out[pars.fuselage(1)] = (uh * vth + uth * vh) * fus.mass;
+    out[pars.fuselage(2)] = uth * vth;
+    out[pars.fuselage(3)] = uro * vro;
+    if sol.analysis().case == Case::Symmetric && sol.spring_used() {
+        let sp = &model.suspension;
+        let g = |w: &nalgebra::DVector<C>| {
+            w[Layout::A0] + w[layout.b0()] * (sp.e / model.sweep().cos())
+        };
+        out[pars.spring()] = g(u) * g(v);
+    }
+    out
+}

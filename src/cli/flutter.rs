@@ -7,6 +7,7 @@ use std::fmt::Write;
 use wingmodes::flutter::{
     self, Branch, FlutterAnalysis, FlutterError, Instability, InstabilityKind, Options,
 };
+use wingmodes::model::{AeroField, Condition, Field};
 use wingmodes::units::UnitSystem;
 
 use super::{Failure, emit, header, load, sig};
@@ -19,7 +20,8 @@ const FREQ_WIDTH: usize = 9;
 const DAMPING_WIDTH: usize = 10;
 
 pub fn run(args: &FlutterArgs) -> Result<(), Failure> {
-    let l = load(&args.analysis)?;
+    let mut l = load(&args.analysis)?;
+    conditions_from_flags(args, &mut l.model)?;
     let sol = super::solve(&l)?;
     let r = flutter::analyze_with(&l.model, &sol, &Options::FULL).map_err(|e| match e {
         // What the file lacks: named by the file, as the load errors are.
@@ -31,7 +33,15 @@ pub fn run(args: &FlutterArgs) -> Result<(), Failure> {
     }
     if args.json {
         let mut v = serde_json::to_value(&r).map_err(|e| format!("cannot write JSON: {e}"))?;
+        let sensitivities = if args.sensitivities {
+            sensitivities_json(&l, &sol, &r)?
+        } else {
+            None
+        };
         if let Some(o) = v.as_object_mut() {
+            if let Some(s) = sensitivities {
+                o.insert("sensitivities".into(), s);
+            }
             o.insert("basis".into(), l.analysis.basis.as_str().into());
             let mut warnings = super::warnings_json(&sol);
             warnings.extend(r.warnings.iter().map(|w| w.to_string()));
@@ -48,6 +58,62 @@ pub fn run(args: &FlutterArgs) -> Result<(), Failure> {
     }
     out.push_str(&table(&r));
     emit(&out)
+}
+
+/// `--sensitivities`: those of the flutter point's speed (null, with a warning, where there is
+/// none to differentiate: no flutter, or unstable from rest).
+fn sensitivities_json(
+    l: &super::Loaded,
+    sol: &wingmodes::Solution,
+    r: &FlutterAnalysis,
+) -> Result<Option<serde_json::Value>, Failure> {
+    let value = match r.flutter {
+        Some(p) if !p.unstable_from_rest => {
+            let s = flutter::sensitivity::flutter_sensitivities(&l.model, sol, &p)
+                .map_err(|e| format!("{}: {e}", l.model.name))?;
+            serde_json::to_value(&s).map_err(|e| format!("cannot write JSON: {e}"))?
+        }
+        _ => {
+            super::note(
+                "wingmodes: warning: no flutter point with a speed to differentiate: sensitivities null",
+            );
+            serde_json::Value::Null
+        }
+    };
+    Ok(Some(value))
+}
+
+/// `--density` or `--altitude`: the model's conditions replaced by the list, then the model
+/// checked again (an altitude out of range, a unit system without ISA, a Mach number beyond
+/// the limit), an error naming the flag and the value.
+fn conditions_from_flags(args: &FlutterArgs, model: &mut wingmodes::Model) -> Result<(), Failure> {
+    let (flag, list) = if !args.altitude.is_empty() {
+        ("--altitude", &args.altitude)
+    } else if !args.density.is_empty() {
+        ("--density", &args.density)
+    } else {
+        return Ok(());
+    };
+    let Some(aero) = model.aero.as_mut() else {
+        return Ok(());
+    };
+    aero.conditions = list
+        .iter()
+        .map(|&v| Condition {
+            altitude: (flag == "--altitude").then_some(v),
+            density: (flag == "--density").then_some(v),
+            speed_of_sound: None,
+        })
+        .collect();
+    model.validate().map_err(|e| match e.path {
+        Field::Aero(AeroField::Condition(i, _)) => super::usage(format!(
+            "{flag}: value {} ({}): {}",
+            i + 1,
+            wingmodes::model::num(list[i]),
+            e.reason()
+        )),
+        _ => super::usage(format!("{flag}: {e}")),
+    })
 }
 
 /// `speed,branch,frequency_hz,sigma,damping,converged`, one row per speed and branch; an
@@ -295,6 +361,7 @@ fn table(r: &FlutterAnalysis) -> String {
             15,
         ));
     }
+    conditions_table(r, &u, &mut out);
     if r.instabilities.is_empty() {
         writeln!(
             out,
@@ -311,6 +378,55 @@ fn table(r: &FlutterAnalysis) -> String {
     }
     vg_blocks(r, &mut out);
     out
+}
+
+/// The flight conditions: a row each with what gives it (altitude or density), the flutter
+/// speed, frequency, reduced frequency and Mach number, and divergence.
+fn conditions_table(r: &FlutterAnalysis, u: &Units, out: &mut String) {
+    if r.conditions.is_empty() {
+        return;
+    }
+    let vmax = r.speeds.last().copied().unwrap_or(0.0);
+    writeln!(
+        out,
+        "conditions (density in {}, speeds in {} up to {}):",
+        u.density,
+        u.speed,
+        short(vmax, 6)
+    )
+    .ok();
+    writeln!(
+        out,
+        "{:>9} {:>10} {:>11} {:>9} {:>7} {:>6} {:>11}",
+        "alt. m", "density", "flutter", "rad/s", "k", "Mach", "divergence"
+    )
+    .ok();
+    let dash = |x: Option<String>| x.unwrap_or_else(|| "-".to_string());
+    for c in &r.conditions {
+        let f = c.flutter.as_ref();
+        let flutter = match f {
+            Some(p) if p.unstable_from_rest => "from rest".to_string(),
+            Some(p) => short(p.speed, 6),
+            None => "none".to_string(),
+        };
+        let divergence = match (&c.divergence, r.branches.iter().any(|b| b.rigid)) {
+            (_, true) => "-".to_string(),
+            (Some(d), false) => short(d.speed, 6),
+            (None, false) => "none".to_string(),
+        };
+        writeln!(
+            out,
+            "{:>9} {:>10} {:>11} {:>9} {:>7} {:>6} {:>11}",
+            dash(c.altitude_m.map(|h| short(h, 6))),
+            short(c.density, 4),
+            flutter,
+            dash(f.map(|p| short(p.omega, 5))),
+            dash(f.map(|p| short(p.reduced_frequency, 4))),
+            dash(f.and_then(|p| p.mach).map(|m| format!("{m:.3}"))),
+            divergence,
+        )
+        .ok();
+    }
 }
 
 /// The V-g table in blocks of branches that fit [`WIDTH`].

@@ -20,12 +20,15 @@ use super::strips::ModalAero;
 use super::track::eigenvalues_real;
 
 /// A divergence point. Serialized as in `wingmodes flutter --json`: `speed`,
-/// `dynamic_pressure`.
+/// `dynamic_pressure`, and `mach` in a compressible analysis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Divergence {
     pub speed: f64,
     /// `q = ½ρV²`.
     pub dynamic_pressure: f64,
+    /// The free-stream Mach number there (`None`: incompressible analysis).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mach: Option<f64>,
 }
 
 /// The lowest positive divergence dynamic pressure, whatever the density (`None`: no
@@ -56,19 +59,42 @@ pub fn divergence_pressure(modal: &ModalAero) -> Result<Option<f64>, FlutterErro
     Ok((best > 0.0).then(|| 1.0 / best))
 }
 
-/// The divergence speed if it lies at or below `speed_max` (and the density is positive).
+/// The divergence speed if it lies at or below `speed_max` (and the density is positive). With
+/// compressibility the static aerodynamic stiffness scales with `β⁻¹ = 1/√(1 − M_n²)`, so the
+/// divergence pressure of incompressible flow `q₀` becomes `q₀ β`, and the speed solves
+/// `½ρV² = q₀ √(1 − V² cos²Λ / a²)`: with `x = V²`, `(ρ/2)² x² + q₀² (cos²Λ/a²) x − q₀² = 0`
+/// (`docs/method.md` §"Compressibility").
 pub fn divergence(modal: &ModalAero, speed_max: f64) -> Result<Option<Divergence>, FlutterError> {
-    let Some(q) = divergence_pressure(modal)? else {
+    let Some(q0) = divergence_pressure(modal)? else {
         return Ok(None);
     };
     if modal.density <= 0.0 {
         return Ok(None);
     }
-    let speed = (2.0 * q / modal.density).sqrt();
+    let rho = modal.density;
+    let speed = match modal.speed_of_sound {
+        None => (2.0 * q0 / rho).sqrt(),
+        Some(a) => {
+            let c2 = modal.sweep.cos().powi(2) / (a * a);
+            let (qa, qb, qc) = (0.25 * rho * rho, q0 * q0 * c2, -q0 * q0);
+            // The positive root, in the form that does not cancel.
+            let x = 2.0 * (-qc) / (qb + (qb * qb - 4.0 * qa * qc).sqrt());
+            x.sqrt()
+        }
+    };
+    // The static correction is held at the Mach limit (as the p-k march's is).
+    if modal
+        .normal_mach(speed)
+        .is_some_and(|m| m > crate::model::MACH_LIMIT)
+    {
+        return Ok(None);
+    }
+    let q = 0.5 * rho * speed * speed;
     Ok(
         (speed.is_finite() && speed <= speed_max).then_some(Divergence {
             speed,
             dynamic_pressure: q,
+            mach: modal.mach(speed),
         }),
     )
 }

@@ -3,7 +3,9 @@
 //!
 //! The harmonic flutter equation with an artificial structural damping `g` on the stiffness,
 //! `(−ω² (M + A(k)) + (1 + ig) K) q = 0`, is, for each reduced frequency `k`, the linear
-//! eigenproblem `(M + A(k)) q = Z K q` with `Z = (1 + ig)/ω²`. Each eigenvalue gives
+//! eigenproblem `(M + A(k)) q = Z K q` with `Z = (1 + ig)/ω²`. With the model's own
+//! structural damping `K` is `K diag(1 + i g_j)` (`docs/method.md` §"Structural damping"),
+//! so that the artificial `g` is what the structure would need beyond its own. Each eigenvalue gives
 //! `ω = 1/√Re Z`, `g = Im Z / Re Z` and the speed `V = ω b_ref / k`. Only the points with
 //! `g = 0` are physical (there the p-k root has σ = 0 and the two methods coincide); `g > 0`
 //! is the damping the structure would need to be neutral, so a branch whose `g` crosses zero
@@ -74,13 +76,17 @@ impl<'a> KSystem<'a> {
     fn roots(&self, k: f64) -> Result<Vec<KRoot>, FlutterError> {
         let n = self.modal.n();
         let a = self.modal.matrix(k).to_complex();
+        // With structural damping the stiffness is K diag(1 + i g): row i of the scaled
+        // problem is divided by (1 + i g_i), so that g = 0 of the eigenvalue is the neutral
+        // point of the damped structure.
         let g = CMatrix::from_fn(n, n, |i, j| {
             let m = if i == j {
                 C64::new(1.0, 0.0)
             } else {
                 C64::new(0.0, 0.0)
             };
-            (m + a[(i, j)]) * (self.s[i] * self.s[j])
+            let damped = C64::new(1.0, self.modal.structural_damping[i]);
+            (m + a[(i, j)]) * (self.s[i] * self.s[j]) / damped
         });
         let z = eigenvalues_complex(g.clone(), "k-method eigenproblem")?;
         z.into_iter()

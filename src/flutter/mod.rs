@@ -24,9 +24,11 @@
 //! [`Options::FULL`] add the k-method cross-check. [`ModalAero`], [`p_k`],
 //! [`kmethod::k_method`] and [`divergence::divergence`] are the steps, callable on their own.
 
+pub mod conditions;
 pub mod divergence;
 pub mod kmethod;
 pub mod pk;
+pub mod sensitivity;
 pub mod strips;
 pub mod theodorsen;
 pub mod track;
@@ -38,6 +40,7 @@ use crate::error::{FieldError, SolveError};
 use crate::model::{Case, Coupling, Model};
 use crate::solver::Solution;
 
+pub use conditions::{Air, ConditionResult, air_of, analyze_conditions};
 pub use divergence::{Divergence, divergence};
 pub use kmethod::{KBranch, KMethod, k_method};
 pub use pk::{
@@ -103,7 +106,14 @@ pub enum FlutterWarning {
         p_k: Option<f64>,
         static_problem: f64,
     },
+    /// The flutter point lies where the Prandtl–Glauert correction degrades (its Mach number
+    /// normal to the elastic axis above [`MACH_WARNING`]).
+    HighMach { speed: f64, normal_mach: f64 },
 }
+
+/// The normal Mach number of a flutter point above which the compressibility correction is
+/// warned about (`docs/method.md` §"Compressibility").
+pub const MACH_WARNING: f64 = 0.7;
 
 impl std::fmt::Display for FlutterWarning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -127,6 +137,11 @@ impl std::fmt::Display for FlutterWarning {
                 "the divergence speeds of the p-k march and of the static problem disagree: {} and {}",
                 speed(p_k),
                 crate::report::sig(*static_problem, 7)
+            ),
+            FlutterWarning::HighMach { speed, normal_mach } => write!(
+                f,
+                "the flutter point at {} is at Mach {normal_mach:.3} normal to the elastic axis, above {MACH_WARNING}: the Prandtl-Glauert correction of strip theory degrades there",
+                crate::report::sig(*speed, 7)
             ),
         }
     }
@@ -181,6 +196,11 @@ pub struct FlutterAnalysis {
     /// Every instability at or below `speed_max`, by speed: flutter, divergence and the
     /// static instabilities of a free airplane (the first flutter one is also `flutter`).
     pub instabilities: Vec<Instability>,
+    /// The speed of sound of the compressibility correction (`None`: incompressible).
+    pub speed_of_sound: Option<f64>,
+    /// The flight conditions of `aero.conditions` (when asked for with
+    /// [`Options::conditions`]): one result each.
+    pub conditions: Vec<ConditionResult>,
     /// What the reader must know (printed by the command line on standard error).
     #[serde(skip)]
     pub warnings: Vec<FlutterWarning>,
@@ -196,6 +216,8 @@ pub struct Options {
     /// Estimate the error of the flutter speed ([`error_estimate`]): two more p-k marches and
     /// one more structural solve.
     pub error_estimate: bool,
+    /// Analyse the model's flight conditions (`aero.conditions`): one p-k march each.
+    pub conditions: bool,
 }
 
 impl Options {
@@ -204,6 +226,7 @@ impl Options {
     pub const FULL: Options = Options {
         k_method: true,
         error_estimate: true,
+        conditions: true,
     };
 }
 
@@ -280,8 +303,13 @@ pub fn analyze_with(
         .map(FlutterWarning::Pk)
         .collect();
     let k_method = if cantilever && options.k_method {
+        // A compressible analysis is cross-checked at the p-k flutter point's Mach number.
+        let frozen = match pk.flutter {
+            Some(f) if modal.speed_of_sound.is_some() => modal.frozen_at(f.speed),
+            _ => modal.clone(),
+        };
         let km = kmethod::k_method_around(
-            &modal,
+            &frozen,
             modal.speed_max,
             kmethod::DEFAULT_K_POINTS,
             pk.flutter.map(|f| f.reduced_frequency),
@@ -318,6 +346,15 @@ pub fn analyze_with(
             });
         }
     }
+    if let Some(f) = pk.flutter
+        && let Some(m) = modal.normal_mach(f.speed)
+        && m > MACH_WARNING
+    {
+        warnings.push(FlutterWarning::HighMach {
+            speed: f.speed,
+            normal_mach: m,
+        });
+    }
     let mut flutter = pk.flutter;
     if options.error_estimate
         && let Some(f) = flutter.as_mut()
@@ -325,6 +362,11 @@ pub fn analyze_with(
     {
         f.error_estimate = error_estimate(model, solution, f.speed)?;
     }
+    let conditions = if options.conditions {
+        analyze_conditions(&modal, &air_of(model))?
+    } else {
+        Vec::new()
+    };
     let analysis = solution.analysis();
     Ok(FlutterAnalysis {
         model: model.name.clone(),
@@ -344,6 +386,8 @@ pub fn analyze_with(
         k_method,
         stats: pk.stats,
         instabilities: pk.instabilities,
+        speed_of_sound: modal.speed_of_sound,
+        conditions,
         warnings,
     })
 }

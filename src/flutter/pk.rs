@@ -202,7 +202,7 @@ impl Branch {
 }
 
 /// The flutter point. Serialized as in `wingmodes flutter --json`: `speed`, `omega_rad_s`,
-/// `frequency_hz`, `reduced_frequency`, `branch`, then `unstable_from_rest` and
+/// `frequency_hz`, `reduced_frequency`, `branch`, then `unstable_from_rest`, `mach` and
 /// `error_estimate`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FlutterPoint {
@@ -218,6 +218,8 @@ pub struct FlutterPoint {
     /// The branch is unstable at every speed down to `speed`, the lowest one examined: it is
     /// unstable from rest, and `speed` is not a crossing.
     pub unstable_from_rest: bool,
+    /// The free-stream Mach number `V/a` at the flutter point (`None`: incompressible).
+    pub mach: Option<f64>,
     /// The estimated relative error of `speed` from the truncation of the modal basis and of
     /// the Ritz terms (`docs/method.md` §"Flutter error estimate"); `None` where it was not
     /// computed (the default analysis) or cannot be (no flutter point with more modes).
@@ -240,6 +242,7 @@ impl FlutterPoint {
             reduced_frequency: omega * modal.b_ref / speed,
             branch: modal.mode_numbers[index],
             unstable_from_rest: false,
+            mach: modal.mach(speed),
             error_estimate: None,
             index,
             wind_off_omega: modal.omega[index],

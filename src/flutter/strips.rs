@@ -271,6 +271,26 @@ struct Group {
     r2: DMatrix<f64>,
 }
 
+/// One strip of the integration: its section, its weight, where it lies, and the retained
+/// modes' deflection, slope and twist there.
+#[derive(Debug, Clone)]
+pub(crate) struct Strip {
+    /// Semichord and Theodorsen's `a`.
+    pub(crate) b: f64,
+    pub(crate) a: f64,
+    /// Quadrature weight times the semispan (length).
+    pub(crate) w: f64,
+    /// The station interval (rows `interval`, `interval + 1`) and the position in it, 0..1
+    /// (the hat functions of its two stations are `1 − t` and `t`).
+    pub(crate) interval: usize,
+    pub(crate) t: f64,
+    pub(crate) xi: f64,
+    /// `y`, `dy/dx` and `φ` of each retained mode.
+    pub(crate) y: DVector<f64>,
+    pub(crate) yp: DVector<f64>,
+    pub(crate) f: DVector<f64>,
+}
+
 /// Real and imaginary parts of `A(k)` (density included).
 #[derive(Debug, Clone)]
 pub struct AeroMatrix {
@@ -323,6 +343,11 @@ pub struct ModalAero {
     n0: DMatrix<f64>,
     n1: DMatrix<f64>,
     groups: Vec<Group>,
+    /// The strips, for the sensitivities.
+    pub(crate) strips: std::sync::Arc<Vec<Strip>>,
+    /// `V cosΛ / ω` and `V sinΛ / ω` per `1/k`: `b_ref cosΛ`, `b_ref sinΛ`.
+    pub(crate) nu_c: f64,
+    pub(crate) tau_c: f64,
     /// Exact sums of the circulatory terms over all strips (for C = 1, the k → 0 limit).
     r1_total: DMatrix<f64>,
     r2_total: DMatrix<f64>,
@@ -358,7 +383,7 @@ impl ModalAero {
         solution: &Solution,
         max_exact_groups: usize,
     ) -> Result<ModalAero, FlutterError> {
-        let aero = model.aero.ok_or(FlutterError::NoAero)?;
+        let aero = model.aero.as_ref().ok_or(FlutterError::NoAero)?;
         model.validate()?;
         let table = model.table();
         // The rigid-body modes always take part; then the lowest elastic ones, as many as
@@ -381,6 +406,18 @@ impl ModalAero {
 
         let xs: Vec<f64> = model.stations.iter().map(|s| s.x).collect();
         let rule = Rule::new(&xs, solution.basis().max_wavenumber());
+        // g of each retained mode: the elastic ones in order, none on a rigid-body mode.
+        let structural_damping: Vec<f64> = kinds
+            .iter()
+            .scan(0usize, |elastic, k| {
+                Some(if k.is_rigid() {
+                    0.0
+                } else {
+                    *elastic += 1;
+                    aero.damping_of_mode(*elastic - 1)
+                })
+            })
+            .collect();
         let refs: Vec<&DVector<f64>> = vectors.iter().collect();
         let samples = sample_vectors(solution, &refs, rule.points());
 
@@ -389,24 +426,21 @@ impl ModalAero {
         let mut r1_total = DMatrix::zeros(n, n);
         let mut r2_total = DMatrix::zeros(n, n);
 
-        // Per strip: semichord, a, weight and the mode vectors, kept for the grouping pass.
-        struct Strip {
-            b: f64,
-            a: f64,
-            w: f64,
-            y: DVector<f64>,
-            yp: DVector<f64>,
-            f: DVector<f64>,
-        }
+        // Per strip: semichord, a, weight and the mode vectors, kept for the grouping pass
+        // (and for the sensitivities).
         let mut strips = Vec::with_capacity(rule.len());
         for (p, &(k, xi)) in rule.intervals().iter().enumerate() {
             let (chord, ea) = section(&table, k, xi)?;
             let b = 0.5 * chord;
             let a = 2.0 * ea - 1.0;
+            let (x0, x1) = (model.stations[k].x, model.stations[k + 1].x);
             strips.push(Strip {
                 b,
                 a,
                 w: rule.weights()[p] * l,
+                interval: k,
+                t: ((xi - x0) / (x1 - x0)).clamp(0.0, 1.0),
+                xi,
                 y: samples.y.row(p).transpose(),
                 yp: samples.dy.row(p).transpose() / l,
                 f: samples.phi.row(p).transpose(),
@@ -507,11 +541,14 @@ impl ModalAero {
             speed_max: aero.speed_max,
             speed_points: aero.speed_points(),
             sweep,
-            structural_damping: vec![0.0; n],
-            speed_of_sound: None,
+            structural_damping,
+            speed_of_sound: aero.speed_of_sound,
             n0,
             n1,
             groups,
+            strips: std::sync::Arc::new(strips),
+            nu_c,
+            tau_c,
             r1_total,
             r2_total,
         })
@@ -629,9 +666,11 @@ impl ModalAero {
             return;
         }
         let (ds, es) = (d.as_mut_slice(), e.as_mut_slice());
+        // The circulatory lift's compressibility factor at this speed (1 if incompressible).
+        let pg = self.circulatory_scale(v);
         if omega <= 0.0 {
             // D = −ρW(N₁ + R₁), E = K − ρW² R₂.
-            let (sd, se) = (-rho * w, -rho * w * w);
+            let (sd, se) = (-rho * w, -rho * w * w * pg);
             let terms = self.n1.as_slice().iter().zip(self.r1_total.as_slice());
             for (((dd, ee), (n1, r1)), r2) in ds
                 .iter_mut()
@@ -639,7 +678,7 @@ impl ModalAero {
                 .zip(terms)
                 .zip(self.r2_total.as_slice())
             {
-                *dd = sd * (n1 + r1);
+                *dd = sd * (n1 + pg * r1);
                 *ee += se * r2;
             }
             return;
@@ -658,7 +697,7 @@ impl ModalAero {
             *ee += se * n0;
         }
         for g in &self.groups {
-            let c = theodorsen(k * g.ratio);
+            let c = theodorsen(k * g.ratio) * pg;
             let (d1, d2) = (-rho * w * c.re, -rho * (w / k) * c.im);
             let (e2, e1) = (-rho * w * w * c.re, rho * omega * w * c.im);
             for (((dd, ee), r1), r2) in ds
@@ -671,6 +710,49 @@ impl ModalAero {
                 *ee += e2 * r2 + e1 * r1;
             }
         }
+    }
+
+    /// The Mach number of speed `v` normal to the elastic axis, `V |cosΛ| / a` (`None`:
+    /// incompressible).
+    pub fn normal_mach(&self, v: f64) -> Option<f64> {
+        self.speed_of_sound.map(|a| v * self.sweep.cos().abs() / a)
+    }
+
+    /// The free-stream Mach number `V / a` (`None`: incompressible).
+    pub fn mach(&self, v: f64) -> Option<f64> {
+        self.speed_of_sound.map(|a| v / a)
+    }
+
+    /// The Prandtl–Glauert factor of the circulatory terms at speed `v`,
+    /// `1/√(1 − M_n²)` with `M_n` the Mach number normal to the elastic axis
+    /// (`docs/method.md` §"Compressibility"); 1 when incompressible. Validation keeps `M_n`
+    /// at or below [`crate::model::MACH_LIMIT`] up to `speed_max`; beyond it (a speed asked
+    /// for directly) the factor is held at the limit's.
+    pub fn circulatory_scale(&self, v: f64) -> f64 {
+        match self.normal_mach(v) {
+            Some(m) => {
+                let m = m.min(crate::model::MACH_LIMIT);
+                1.0 / (1.0 - m * m).sqrt()
+            }
+            None => 1.0,
+        }
+    }
+
+    /// The incompressible system whose lift slope is this one's at speed `v`: the circulatory
+    /// terms scaled by [`Self::circulatory_scale`]`(v)` once, for every speed (the k-method
+    /// cross-check of a compressible analysis, at the p-k flutter point's Mach number).
+    pub fn frozen_at(&self, v: f64) -> ModalAero {
+        let s = self.circulatory_scale(v);
+        let mut m = self.clone();
+        for g in &mut m.groups {
+            g.r1 *= s;
+            g.r2 *= s;
+        }
+        m.r1_total *= s;
+        m.r2_total *= s;
+        m.lift_slope *= s;
+        m.speed_of_sound = None;
+        m
     }
 
     /// The static aerodynamic stiffness per unit dynamic pressure, `A₀` with
@@ -731,6 +813,9 @@ mod tests {
             speed_points: None,
             lift_slope: None,
             modes: None,
+            structural_damping: None,
+            speed_of_sound: None,
+            conditions: Vec::new(),
         });
         let s = solve(&model, &Analysis::from_model(&model)).unwrap();
         (model, s)

@@ -76,6 +76,36 @@ pub fn theodorsen(k: f64) -> Complex<f64> {
     }
 }
 
+/// Theodorsen's function and its derivative, `(C(k), dC/dk)`, for `k > 0`. With
+/// `H₀' = −H₁` and `H₁' = H₀ − H₁/k`,
+/// `C' = i (H₀² + H₁² − H₀H₁/k) / (H₁ + iH₀)²` (`docs/method.md` §"Flutter sensitivities");
+/// below [`SMALL_K`] the derivative of the two-term expansion.
+pub fn theodorsen_with_derivative(k: f64) -> (Complex<f64>, Complex<f64>) {
+    if k.is_nan() || k <= 0.0 || !k.is_finite() {
+        return (theodorsen(k), Complex::new(0.0, 0.0));
+    }
+    if k < SMALL_K {
+        let c = theodorsen(k);
+        let d = Complex::new(
+            -std::f64::consts::FRAC_PI_2,
+            (0.5 * k).ln() + EULER_GAMMA + 1.0,
+        );
+        return (c, d);
+    }
+    let (bj0, bj1, by0, by1) = (j0(k), j1(k), y0(k), y1(k));
+    let h0 = Complex::new(bj0, -by0);
+    let h1 = Complex::new(bj1, -by1);
+    let i = Complex::new(0.0, 1.0);
+    let den = h1 + i * h0;
+    let c = h1 / den;
+    let d = i * (h0 * h0 + h1 * h1 - h0 * h1 / k) / (den * den);
+    if c.re.is_finite() && c.im.is_finite() && d.re.is_finite() && d.im.is_finite() {
+        (c, d)
+    } else {
+        (Complex::new(0.5, 0.0), Complex::new(0.0, 0.0))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -240,6 +270,20 @@ mod tests {
         // Large-k behaviour: G ≈ −1/(8k).
         let k = 100.0;
         assert!((theodorsen(k).im + 1.0 / (8.0 * k)).abs() < 1e-5);
+    }
+
+    #[test]
+    fn the_derivative_is_the_slope_of_the_function() {
+        for k in [1e-3, 0.05, 0.3, 1.0, 4.0, 30.0] {
+            let (c, d) = theodorsen_with_derivative(k);
+            assert!((c - theodorsen(k)).norm() < 1e-15);
+            let h = 1e-5 * k;
+            let fd = (theodorsen(k + h) - theodorsen(k - h)) / (2.0 * h);
+            assert!(
+                (d - fd).norm() <= 1e-7 * d.norm().max(1e-3),
+                "k {k}: {d} vs {fd}"
+            );
+        }
     }
 
     #[test]

@@ -4,7 +4,7 @@
 use std::fmt;
 
 use super::patch::{Op, align};
-use super::schema::{Model, PointMass, Station};
+use super::schema::{Condition, Model, PointMass, Station, StructuralDamping};
 use super::yaml::num;
 
 /// One difference: a value changed (`stations[2].EI: 8e9 -> 1.2e10`), a row inserted or
@@ -87,6 +87,29 @@ fn point_mass_values(p: &PointMass) -> [(&'static str, String); 5] {
         ("me", num(p.me)),
         ("Im", num(p.im)),
     ]
+}
+
+/// A list of numbers as a flow sequence: `[0.02, 0.03]`.
+fn list_text(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| num(*x)).collect();
+    format!("[{}]", items.join(", "))
+}
+
+fn condition_values(c: &Condition) -> [(&'static str, String); 3] {
+    [
+        ("altitude", opt_num(c.altitude)),
+        ("density", opt_num(c.density)),
+        ("speed_of_sound", opt_num(c.speed_of_sound)),
+    ]
+}
+
+fn condition_text(c: &Condition) -> String {
+    let parts: Vec<String> = condition_values(c)
+        .into_iter()
+        .filter(|(_, v)| v != "(none)")
+        .map(|(k, v)| format!("{k}: {v}"))
+        .collect();
+    format!("{{ {} }}", parts.join(", "))
 }
 
 struct Diff {
@@ -249,6 +272,30 @@ pub fn changes(old: &Model, new: &Model) -> Vec<Change> {
         "aero.modes",
         a.and_then(|x| x.modes).map(|n| n.to_string()),
         b.and_then(|x| x.modes).map(|n| n.to_string()),
+    );
+    let damping = |x: &crate::model::Aero| {
+        x.structural_damping.as_ref().map(|d| match d {
+            StructuralDamping::All(g) => num(*g),
+            StructuralDamping::PerMode(v) => list_text(v),
+        })
+    };
+    d.opt(
+        "aero.structural_damping",
+        a.and_then(damping),
+        b.and_then(damping),
+    );
+    d.opt(
+        "aero.speed_of_sound",
+        a.and_then(|x| x.speed_of_sound).map(num),
+        b.and_then(|x| x.speed_of_sound).map(num),
+    );
+    let none: Vec<Condition> = Vec::new();
+    d.list(
+        "aero.conditions",
+        a.map_or(&none, |x| &x.conditions),
+        b.map_or(&none, |x| &x.conditions),
+        condition_text,
+        condition_values,
     );
     d.out
 }

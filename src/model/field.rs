@@ -5,7 +5,7 @@
 
 use std::fmt;
 
-use super::schema::{Model, Station};
+use super::schema::{Model, Station, StructuralDamping};
 
 /// A quantity of a station row, in schema order: the beam's six, then the aerodynamic two.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -164,6 +164,30 @@ impl Setting {
     }
 }
 
+/// A quantity of one flight condition (`aero.conditions[i]`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ConditionField {
+    Altitude,
+    Density,
+    SpeedOfSound,
+}
+
+impl ConditionField {
+    pub const ALL: [ConditionField; 3] = [
+        ConditionField::Altitude,
+        ConditionField::Density,
+        ConditionField::SpeedOfSound,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ConditionField::Altitude => "altitude",
+            ConditionField::Density => "density",
+            ConditionField::SpeedOfSound => "speed_of_sound",
+        }
+    }
+}
+
 /// A quantity of the `aero` block.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum AeroField {
@@ -172,17 +196,28 @@ pub enum AeroField {
     SpeedPoints,
     LiftSlope,
     Modes,
+    /// `structural_damping` as one value for every mode.
+    StructuralDamping,
+    /// `structural_damping[i]`: one entry of a per-mode list.
+    ModeDamping(usize),
+    SpeedOfSound,
+    /// `conditions[i].NAME`.
+    Condition(usize, ConditionField),
 }
 
 impl AeroField {
-    pub const ALL: [AeroField; 5] = [
+    /// The block's single-valued settings, in schema order.
+    pub const ALL: [AeroField; 7] = [
         AeroField::Density,
         AeroField::SpeedMax,
         AeroField::SpeedPoints,
         AeroField::LiftSlope,
         AeroField::Modes,
+        AeroField::StructuralDamping,
+        AeroField::SpeedOfSound,
     ];
 
+    /// The schema key (of the list, for an entry of one).
     pub fn name(self) -> &'static str {
         match self {
             AeroField::Density => "density",
@@ -190,12 +225,25 @@ impl AeroField {
             AeroField::SpeedPoints => "speed_points",
             AeroField::LiftSlope => "lift_slope",
             AeroField::Modes => "modes",
+            AeroField::StructuralDamping | AeroField::ModeDamping(_) => "structural_damping",
+            AeroField::SpeedOfSound => "speed_of_sound",
+            AeroField::Condition(..) => "conditions",
         }
     }
 
     /// Whether the quantity is a count (a whole number) rather than a real.
     pub fn is_count(self) -> bool {
         matches!(self, AeroField::SpeedPoints | AeroField::Modes)
+    }
+}
+
+impl fmt::Display for AeroField {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            AeroField::ModeDamping(i) => write!(f, "structural_damping[{i}]"),
+            AeroField::Condition(i, q) => write!(f, "conditions[{i}].{}", q.name()),
+            q => f.write_str(q.name()),
+        }
     }
 }
 
@@ -234,7 +282,7 @@ impl fmt::Display for Field {
             Field::Fuselage(q) => write!(f, "fuselage.{}", q.name()),
             Field::Suspension(q) => write!(f, "suspension.{}", q.name()),
             Field::Analysis(s) => write!(f, "analysis.{}", s.name()),
-            Field::Aero(q) => write!(f, "aero.{}", q.name()),
+            Field::Aero(q) => write!(f, "aero.{q}"),
             Field::Setting(s) => f.write_str(s.name()),
         }
     }
@@ -297,6 +345,25 @@ impl Model {
                     AeroField::SpeedPoints => a.speed_points() as f64,
                     AeroField::LiftSlope => a.lift_slope(),
                     AeroField::Modes => a.modes() as f64,
+                    AeroField::StructuralDamping => match &a.structural_damping {
+                        None => 0.0,
+                        Some(StructuralDamping::All(g)) => *g,
+                        Some(StructuralDamping::PerMode(_)) => return None,
+                    },
+                    AeroField::ModeDamping(i) => match &a.structural_damping {
+                        Some(StructuralDamping::PerMode(v)) => *v.get(i)?,
+                        _ => return None,
+                    },
+                    // 0 stands for "incompressible" (no speed of sound).
+                    AeroField::SpeedOfSound => a.speed_of_sound.unwrap_or(0.0),
+                    AeroField::Condition(i, c) => {
+                        let cond = a.conditions.get(i)?;
+                        match c {
+                            ConditionField::Altitude => cond.altitude?,
+                            ConditionField::Density => cond.density?,
+                            ConditionField::SpeedOfSound => cond.speed_of_sound?,
+                        }
+                    }
                 }
             }
             Field::PointMass(i, q) => {
@@ -342,6 +409,37 @@ impl Model {
                     AeroField::SpeedMax => &mut a.speed_max,
                     AeroField::LiftSlope => {
                         a.lift_slope = Some(v);
+                        return true;
+                    }
+                    AeroField::StructuralDamping => {
+                        if matches!(a.structural_damping, Some(StructuralDamping::PerMode(_))) {
+                            return false;
+                        }
+                        a.structural_damping = Some(StructuralDamping::All(v));
+                        return true;
+                    }
+                    AeroField::ModeDamping(i) => match &mut a.structural_damping {
+                        Some(StructuralDamping::PerMode(list)) if i < list.len() => &mut list[i],
+                        _ => return false,
+                    },
+                    AeroField::SpeedOfSound => {
+                        // 0 makes the flow incompressible: the key goes.
+                        a.speed_of_sound = (v != 0.0).then_some(v);
+                        return true;
+                    }
+                    AeroField::Condition(i, c) => {
+                        let Some(cond) = a.conditions.get_mut(i) else {
+                            return false;
+                        };
+                        let slot = match c {
+                            ConditionField::Altitude => &mut cond.altitude,
+                            ConditionField::Density => &mut cond.density,
+                            ConditionField::SpeedOfSound => &mut cond.speed_of_sound,
+                        };
+                        if slot.is_none() {
+                            return false;
+                        }
+                        *slot = Some(v);
                         return true;
                     }
                     AeroField::SpeedPoints | AeroField::Modes => {

@@ -494,7 +494,25 @@ pub(crate) fn field_position(text: &str, field: crate::model::Field) -> Option<(
         Field::Fuselage(q) => ("fuselage", None, Some(q.name())),
         Field::Suspension(q) => ("suspension", None, Some(q.name())),
         Field::Analysis(q) | Field::Setting(q) => ("analysis", None, Some(q.name())),
-        Field::Aero(q) => ("aero", None, Some(q.name())),
+        Field::Aero(q) => {
+            // A list's entry: the item, or the key of the item.
+            let aero = get(root, "aero")?;
+            let list = get(aero, q.name());
+            let node = match (q, list) {
+                (crate::model::AeroField::ModeDamping(i), Some(l)) => item(l, i).unwrap_or(l),
+                (crate::model::AeroField::Condition(i, c), Some(l)) => {
+                    let it = item(l, i).unwrap_or(l);
+                    get(it, c.name()).unwrap_or(it)
+                }
+                (_, Some(l)) => l,
+                (_, None) => aero,
+            };
+            let start = tree.nodes.get(node)?.start().min(text.len());
+            let before = text.get(..start)?;
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            return Some((line, column));
+        }
     };
     let mut node = get(root, path.0)?;
     if let Some(i) = path.1 {

@@ -64,7 +64,8 @@ mod yaml;
 
 pub use diff::{Change, changes};
 pub use field::{
-    AeroField, Field, FuselageField, PointMassField, Setting, StationField, SuspensionField,
+    AeroField, ConditionField, Field, FuselageField, PointMassField, Setting, StationField,
+    SuspensionField,
 };
 pub use identity::FileIdentity;
 pub use load::{
@@ -80,12 +81,13 @@ pub use save::{
     save_as_target,
 };
 pub use schema::{
-    Aero, AnalysisDefaults, BasisKind, Case, Coupling, DEFAULT_FLUTTER_MODES, DEFAULT_LIFT_SLOPE,
-    DEFAULT_SPEED_POINTS, Fuselage, Model, PointMass, Station, Suspension,
+    Aero, AnalysisDefaults, BasisKind, Case, Condition, Coupling, DEFAULT_FLUTTER_MODES,
+    DEFAULT_LIFT_SLOPE, DEFAULT_SPEED_POINTS, Fuselage, Model, PointMass, Station,
+    StructuralDamping, Suspension,
 };
 pub use table::{Side, StationTable};
 pub use validate::{
-    FLUTTER_MODES, MAX_MODES, SPEED_POINTS, SWEEP_POINTS, check_mode_count, check_station_x,
-    check_sweep_points,
+    FLUTTER_MODES, MACH_LIMIT, MAX_MODES, SPEED_POINTS, SWEEP_POINTS, check_mode_count,
+    check_station_x, check_sweep_points, speeds_of_sound,
 };
 pub use yaml::num;

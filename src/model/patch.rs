@@ -58,7 +58,10 @@ use saphyr_parser::ScalarStyle;
 use super::load::deserialize_model;
 use super::locate::{Entry, Kind, LocateError, NodeId, Tree};
 use super::original::OriginalText;
-use super::schema::{Aero, AnalysisDefaults, Fuselage, Model, PointMass, Station, Suspension};
+use super::schema::{
+    Aero, AnalysisDefaults, Condition, Fuselage, Model, PointMass, Station, StructuralDamping,
+    Suspension,
+};
 use super::yaml::num;
 use crate::error::SaveTextError;
 
@@ -267,6 +270,8 @@ enum Value<'v> {
     Int(usize),
     Word(&'static str),
     Str(&'v str),
+    /// A list of numbers, written as a flow sequence.
+    List(&'v [f64]),
 }
 
 impl PartialEq for Value<'_> {
@@ -276,6 +281,7 @@ impl PartialEq for Value<'_> {
             (Value::Int(a), Value::Int(b)) => a == b,
             (Value::Word(a), Value::Word(b)) => a == b,
             (Value::Str(a), Value::Str(b)) => a == b,
+            (Value::List(a), Value::List(b)) => a == b,
             _ => false,
         }
     }
@@ -288,6 +294,10 @@ impl Value<'_> {
             Value::Int(n) => n.to_string(),
             Value::Word(w) => w.to_string(),
             Value::Str(s) => render_string(s, style),
+            Value::List(v) => format!(
+                "[{}]",
+                v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ")
+            ),
         }
     }
 }
@@ -396,7 +406,7 @@ fn is_default(v: &Value) -> bool {
         Value::Num(x) => *x == 0.0,
         Value::Int(n) => *n == 0,
         Value::Str(s) => s.is_empty(),
-        Value::Word(_) => false,
+        Value::Word(_) | Value::List(_) => false,
     }
 }
 
@@ -413,14 +423,40 @@ fn suspension_fields(s: &Suspension) -> [(&'static str, f64); 2] {
     [("stiffness", s.stiffness), ("e", s.e)]
 }
 
-fn aero_fields(a: &Aero) -> [(&'static str, Option<Value<'static>>); 5] {
+/// The `aero` block's settings but its conditions (a list of maps, patched as a list).
+fn aero_fields(a: &Aero) -> [(&'static str, Option<Value<'_>>); 7] {
     [
         ("density", Some(Value::Num(a.density))),
         ("speed_max", Some(Value::Num(a.speed_max))),
         ("speed_points", a.speed_points.map(Value::Int)),
         ("lift_slope", a.lift_slope.map(Value::Num)),
         ("modes", a.modes.map(Value::Int)),
+        (
+            "structural_damping",
+            a.structural_damping.as_ref().map(|d| match d {
+                StructuralDamping::All(g) => Value::Num(*g),
+                StructuralDamping::PerMode(v) => Value::List(v),
+            }),
+        ),
+        ("speed_of_sound", a.speed_of_sound.map(Value::Num)),
     ]
+}
+
+fn condition_fields(c: &Condition) -> Fields<'_> {
+    vec![
+        ("altitude", c.altitude.map(Value::Num), true),
+        ("density", c.density.map(Value::Num), true),
+        ("speed_of_sound", c.speed_of_sound.map(Value::Num), true),
+    ]
+}
+
+/// The conditions as one flow sequence of flow maps (for a key that did not exist).
+fn fresh_conditions(conditions: &[Condition]) -> String {
+    let items: Vec<String> = conditions
+        .iter()
+        .map(|c| fresh_flow_map(&condition_fields(c)))
+        .collect();
+    format!("[{}]", items.join(", "))
 }
 
 fn analysis_fields(a: &AnalysisDefaults) -> [(&'static str, Option<Value<'static>>); 6] {
@@ -671,6 +707,40 @@ impl<'a> Planner<'a> {
         Ok(())
     }
 
+    /// [`Self::set_value`] for any value: a list of numbers of the same length is set item by
+    /// item; a value whose shape changes (one number to a list, a list of another length)
+    /// replaces the old one's text where that is one scalar or one flow sequence.
+    fn set_any(&mut self, node: NodeId, old: Option<&Value>, new: &Value, path: &str) -> Plan<()> {
+        let seq_items = self.items(node).map(<[NodeId]>::to_vec);
+        match (new, old, seq_items) {
+            (Value::List(nv), Some(Value::List(ov)), Some(items))
+                if items.len() == nv.len() && ov.len() == nv.len() && !self.is_aliased(node) =>
+            {
+                for (i, (&o, &n)) in ov.iter().zip(nv.iter()).enumerate() {
+                    if o != n {
+                        self.set_value(items[i], &Value::Num(n), &format!("{path}[{i}]"))?;
+                    }
+                }
+                Ok(())
+            }
+            (Value::List(_), _, _) | (_, _, Some(_)) => {
+                let scalar = matches!(self.tree.nodes[node].kind, Kind::Scalar { .. });
+                if !(scalar || self.is_flow(node)) || self.is_aliased(node) {
+                    return unsupported(path, "a block list whose shape changes");
+                }
+                let (start, end) = (self.tree.nodes[node].start(), self.tree.nodes[node].end());
+                if self.tree.nodes[node].anchor() != 0 {
+                    return unsupported(path, "an anchored value whose shape changes");
+                }
+                self.patched.insert(node);
+                self.replace(start, end, new.render(None));
+                self.edit(path, EditKind::Set);
+                Ok(())
+            }
+            _ => self.set_value(node, new, path),
+        }
+    }
+
     /// Where a new entry goes in a map, and the text that introduces it.
     fn add_entry(&mut self, map: NodeId, key: &str, value: &str, path: &str) -> Plan<()> {
         let entries = self.entries(map).unwrap_or(&[]);
@@ -742,7 +812,7 @@ impl<'a> Planner<'a> {
             }
             let p = format!("{path}.{key}");
             match (self.entry(map, key), new) {
-                (Some((_, e)), Some(v)) => self.set_value(e.value(), v, &p)?,
+                (Some((_, e)), Some(v)) => self.set_any(e.value(), old.as_ref(), v, &p)?,
                 (None, Some(v)) => self.add_entry(map, key, &v.render(None), &p)?,
                 (Some((i, _)), None) => self.remove_entry(map, i, &p)?,
                 (None, None) => {}
@@ -883,18 +953,44 @@ impl<'a> Planner<'a> {
                     .zip(aero_fields(new))
                     .map(|(&(k, o), (_, n))| (k, o, n))
                     .collect();
-                self.map_fields(map, "aero", &fields)
+                self.map_fields(map, "aero", &fields)?;
+                self.conditions(map, &old.conditions, &new.conditions)
             }
             (Some(_), None) => unsupported("aero", "the text and the model disagree"),
             (None, _) => {
                 let unit = " ".repeat(self.root_col() + self.indent_unit());
                 let nl = self.nl;
-                let body: String = aero_fields(new)
+                let mut body: String = aero_fields(new)
                     .iter()
                     .filter_map(|(k, v)| v.map(|v| format!("{nl}{unit}{k}: {}", v.render(None))))
                     .collect();
+                if !new.conditions.is_empty() {
+                    body.push_str(&format!(
+                        "{nl}{unit}conditions: {}",
+                        fresh_conditions(&new.conditions)
+                    ));
+                }
                 self.add_top("aero", body)
             }
+        }
+    }
+
+    /// `aero.conditions`: patched as a list of maps, added as one flow list, removed whole.
+    fn conditions(&mut self, map: NodeId, old: &[Condition], new: &[Condition]) -> Plan<()> {
+        if old == new {
+            return Ok(());
+        }
+        let path = "aero.conditions";
+        match self.entry(map, "conditions") {
+            Some((i, _)) if new.is_empty() => self.remove_entry(map, i, path),
+            Some((_, e)) => {
+                let seq = e.value();
+                if old.is_empty() {
+                    return unsupported(path, "an empty list that gains items");
+                }
+                self.list(seq, path, old, new, condition_fields)
+            }
+            None => self.add_entry(map, "conditions", &fresh_conditions(new), path),
         }
     }
 

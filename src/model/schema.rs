@@ -317,11 +317,52 @@ pub const DEFAULT_LIFT_SLOPE: f64 = 2.0 * std::f64::consts::PI;
 /// fewer).
 pub const DEFAULT_FLUTTER_MODES: usize = 8;
 
+/// The structural damping `g` of the flutter modes (`docs/method.md` §"Structural damping"):
+/// one value for every elastic mode, or one per retained elastic mode in order (the modes
+/// beyond the list take its last value).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum StructuralDamping {
+    /// One `g` for every elastic mode.
+    All(f64),
+    /// `g` of elastic modes 1, 2, … (the last value for the modes beyond).
+    PerMode(Vec<f64>),
+}
+
+impl StructuralDamping {
+    /// `g` of elastic mode `i` (0-based, among the retained elastic modes).
+    pub fn of_mode(&self, i: usize) -> f64 {
+        match self {
+            StructuralDamping::All(g) => *g,
+            StructuralDamping::PerMode(v) => v.get(i).or(v.last()).copied().unwrap_or(0.0),
+        }
+    }
+}
+
+/// One flight condition of a flutter analysis (`docs/method.md` §"Flight conditions"): an
+/// altitude of the standard atmosphere (ISA 1976, metres, 0 to 20 km; it gives the density and,
+/// where the model is compressible, the speed of sound, in the model's units), or a density (in
+/// the model's units) with, optionally, its speed of sound.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Condition {
+    /// Geopotential altitude, metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub altitude: Option<f64>,
+    /// Air density, in the model's consistent units.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// The speed of sound with `density` (model units); without it, the model's
+    /// `speed_of_sound` (if any).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_of_sound: Option<f64>,
+}
+
 /// The air and the speed sweep of a flutter analysis (`docs/method.md` §"Aerodynamic model").
 /// With this block present every station needs `chord` and `ea`. The optional settings keep
 /// whether they were written (so a saved model says only what its author said); the methods
 /// give them with their defaults.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Aero {
     /// Air density ρ, in the model's consistent units (≥ 0; 0 is vacuum).
@@ -338,6 +379,19 @@ pub struct Aero {
     /// fewer). Rigid-body modes of the free cases always take part in addition.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modes: Option<usize>,
+    /// Structural damping `g` (default 0): the stiffness of each elastic mode is
+    /// `K(1 + ig)` on an oscillating root.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub structural_damping: Option<StructuralDamping>,
+    /// The speed of sound of `density`'s air (model units): the circulatory lift is corrected
+    /// for compressibility (Prandtl–Glauert) at each speed's Mach number. Without it the flow
+    /// is incompressible.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_of_sound: Option<f64>,
+    /// Flight conditions to analyse besides `density`'s (`flutter --density`, `--altitude`
+    /// give them on the command line).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub conditions: Vec<Condition>,
 }
 
 impl Aero {
@@ -354,6 +408,27 @@ impl Aero {
     /// The elastic modes asked for, with the default.
     pub fn modes(&self) -> usize {
         self.modes.unwrap_or(DEFAULT_FLUTTER_MODES)
+    }
+
+    /// The structural damping of elastic mode `i` (0-based), with its default 0.
+    pub fn damping_of_mode(&self, i: usize) -> f64 {
+        self.structural_damping
+            .as_ref()
+            .map_or(0.0, |d| d.of_mode(i))
+    }
+
+    /// An `aero` block with only the two required settings.
+    pub fn new(density: f64, speed_max: f64) -> Aero {
+        Aero {
+            density,
+            speed_max,
+            speed_points: None,
+            lift_slope: None,
+            modes: None,
+            structural_damping: None,
+            speed_of_sound: None,
+            conditions: Vec::new(),
+        }
     }
 
     /// The speeds of the sweep: `speed_max · i / speed_points` for i = 1..=speed_points.

@@ -2,10 +2,12 @@
 //! its rule and the offending value ([`FieldError`]).
 
 use super::field::{
-    AeroField, Field, FuselageField, PointMassField, Setting, StationField, SuspensionField,
+    AeroField, ConditionField, Field, FuselageField, PointMassField, Setting, StationField,
+    SuspensionField,
 };
-use super::schema::{Aero, Model, PointMass, Station};
+use super::schema::{Aero, Model, PointMass, Station, StructuralDamping};
 use crate::error::{FieldError, Rule, Value};
+use crate::units::UnitSystem;
 
 /// Largest number of cantilever functions per field the basis supports: the functions stay
 /// accurate to rounding up to n = 40 (`docs/method.md` §"Ritz expansion").
@@ -350,7 +352,130 @@ fn check_aero(m: &Model) -> Result<(), FieldError> {
             }
         }
     }
-    check_aero_block(a)
+    check_aero_block(a)?;
+    check_damping(a)?;
+    check_conditions(m, a)?;
+    check_mach(m, a)
+}
+
+/// The largest Mach number (of the flow normal to the elastic axis) of a compressible
+/// analysis: beyond it the Prandtl–Glauert correction is refused
+/// (`docs/method.md` §"Compressibility").
+pub const MACH_LIMIT: f64 = 0.9;
+
+fn check_damping(a: &Aero) -> Result<(), FieldError> {
+    let one = |field: Field, g: f64| {
+        finite(field, g)?;
+        if !(0.0..=1.0).contains(&g) {
+            return fail(field, Rule::DampingRange, g);
+        }
+        Ok(())
+    };
+    match &a.structural_damping {
+        None => Ok(()),
+        Some(StructuralDamping::All(g)) => one(Field::Aero(AeroField::StructuralDamping), *g),
+        Some(StructuralDamping::PerMode(v)) => {
+            if v.is_empty() {
+                return Err(FieldError::new(
+                    Field::Aero(AeroField::StructuralDamping),
+                    Rule::NonEmpty,
+                    None,
+                ));
+            }
+            for (i, &g) in v.iter().enumerate() {
+                one(Field::Aero(AeroField::ModeDamping(i)), g)?;
+            }
+            Ok(())
+        }
+    }
+}
+
+fn check_conditions(m: &Model, a: &Aero) -> Result<(), FieldError> {
+    if let Some(c) = a.speed_of_sound {
+        let f = Field::Aero(AeroField::SpeedOfSound);
+        finite(f, c)?;
+        positive(f, c)?;
+    }
+    for (i, c) in a.conditions.iter().enumerate() {
+        let f = |q| Field::Aero(AeroField::Condition(i, q));
+        match (c.altitude, c.density) {
+            (Some(h), None) => {
+                finite(f(ConditionField::Altitude), h)?;
+                if !(0.0..=crate::atmosphere::MAX_ALTITUDE).contains(&h) {
+                    return fail(f(ConditionField::Altitude), Rule::AltitudeRange, h);
+                }
+                if UnitSystem::of(&m.units).is_none() {
+                    return Err(FieldError::new(
+                        f(ConditionField::Altitude),
+                        Rule::AltitudeNeedsUnits,
+                        None,
+                    ));
+                }
+                if c.speed_of_sound.is_some() {
+                    return Err(FieldError::new(
+                        f(ConditionField::SpeedOfSound),
+                        Rule::SoundWithDensity,
+                        None,
+                    ));
+                }
+            }
+            (None, Some(rho)) => {
+                finite(f(ConditionField::Density), rho)?;
+                non_negative(f(ConditionField::Density), rho)?;
+                if let Some(s) = c.speed_of_sound {
+                    finite(f(ConditionField::SpeedOfSound), s)?;
+                    positive(f(ConditionField::SpeedOfSound), s)?;
+                }
+            }
+            _ => {
+                return Err(FieldError::new(
+                    Field::Aero(AeroField::Condition(i, ConditionField::Altitude)),
+                    Rule::AltitudeOrDensity,
+                    None,
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The speeds of sound of a model's compressible conditions: its own, and each condition's
+/// (an altitude's from the standard atmosphere, a density's its own or the model's). Empty for
+/// an incompressible model.
+pub fn speeds_of_sound(m: &Model, a: &Aero) -> Vec<f64> {
+    let Some(base) = a.speed_of_sound else {
+        return Vec::new();
+    };
+    let system = UnitSystem::of(&m.units);
+    let mut out = vec![base];
+    for c in &a.conditions {
+        match (c.altitude, system) {
+            (Some(h), Some(s)) => out.push(crate::atmosphere::isa_in(h, s).1),
+            _ => out.push(c.speed_of_sound.unwrap_or(base)),
+        }
+    }
+    out
+}
+
+/// `speed_max` within the compressibility limit at every speed of sound of the model.
+fn check_mach(m: &Model, a: &Aero) -> Result<(), FieldError> {
+    let normal = a.speed_max * m.sweep().cos().abs();
+    for c in speeds_of_sound(m, a) {
+        let mach = normal / c;
+        if mach > MACH_LIMIT {
+            return Err(FieldError::new(
+                Field::Aero(AeroField::SpeedMax),
+                Rule::MachLimit {
+                    mach,
+                    limit: MACH_LIMIT,
+                    speed_of_sound: c,
+                    max_speed: MACH_LIMIT * c / m.sweep().cos().abs(),
+                },
+                Some(Value::Real(a.speed_max)),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn check_aero_block(a: &Aero) -> Result<(), FieldError> {

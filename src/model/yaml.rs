@@ -5,7 +5,7 @@
 
 use std::fmt::Write;
 
-use super::schema::{Aero, AnalysisDefaults, Model};
+use super::schema::{Aero, AnalysisDefaults, Model, StructuralDamping};
 
 impl Model {
     /// The model as YAML text. Stations and point masses are written one per line as flow
@@ -96,6 +96,33 @@ fn write_aero(out: &mut String, a: &Aero) {
     }
     if let Some(n) = a.modes {
         let _ = writeln!(out, "  modes: {n}");
+    }
+    match &a.structural_damping {
+        Some(StructuralDamping::All(g)) => {
+            let _ = writeln!(out, "  structural_damping: {}", num(*g));
+        }
+        Some(StructuralDamping::PerMode(v)) => {
+            let list: Vec<String> = v.iter().map(|g| num(*g)).collect();
+            let _ = writeln!(out, "  structural_damping: [{}]", list.join(", "));
+        }
+        None => {}
+    }
+    if let Some(c) = a.speed_of_sound {
+        let _ = writeln!(out, "  speed_of_sound: {}", num(c));
+    }
+    if !a.conditions.is_empty() {
+        out.push_str("  conditions:\n");
+        for c in &a.conditions {
+            let parts: Vec<String> = [
+                ("altitude", c.altitude),
+                ("density", c.density),
+                ("speed_of_sound", c.speed_of_sound),
+            ]
+            .iter()
+            .filter_map(|(k, v)| v.map(|v| format!("{k}: {}", num(v))))
+            .collect();
+            let _ = writeln!(out, "    - {{ {} }}", parts.join(", "));
+        }
     }
 }
 

@@ -24,7 +24,7 @@ pub fn lines(model: &Model) -> Vec<String> {
             out.push(format!("wingmodes: analysis.{k} = {v}"));
         }
     }
-    if let Some(a) = model.aero
+    if let Some(a) = &model.aero
         && let Ok(Value::Object(m)) = serde_json::to_value(a)
     {
         for (k, v) in m {

@@ -101,6 +101,9 @@ pub fn transport_with_aero() -> Model {
         speed_points: None,
         lift_slope: None,
         modes: None,
+        structural_damping: None,
+        speed_of_sound: None,
+        conditions: Vec::new(),
     });
     m.validate().unwrap_or_else(|e| panic!("{e}"));
     m

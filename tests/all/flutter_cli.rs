@@ -75,6 +75,8 @@ fn json_follows_the_contract() {
             "k_method",
             "stats",
             "instabilities",
+            "speed_of_sound",
+            "conditions",
             "basis",
             "warnings"
         ]
@@ -94,6 +96,7 @@ fn json_follows_the_contract() {
             "reduced_frequency",
             "branch",
             "unstable_from_rest",
+            "mach",
             "error_estimate"
         ]
     );

@@ -15,6 +15,7 @@ use wingmodes::{Analysis, Case, Coupling, Model, Solution, solve};
 const CHECKED: Options = Options {
     k_method: true,
     error_estimate: false,
+    conditions: false,
 };
 
 /// Random wings analysed.
@@ -54,6 +55,9 @@ fn random_aero_wing(seed: u64) -> (Model, Solution) {
         speed_points: Some(100),
         lift_slope: None,
         modes: Some(6),
+        structural_damping: None,
+        speed_of_sound: None,
+        conditions: Vec::new(),
     });
     m.validate().unwrap_or_else(|e| panic!("seed {seed}: {e}"));
     (m, s)

@@ -16,6 +16,7 @@ use wingmodes::{Analysis, Case, Coupling, Model, Solution, solve};
 const CHECKED: Options = Options {
     k_method: true,
     error_estimate: false,
+    conditions: false,
 };
 
 /// `docs/reference-cases.md` §"Goland wing": the computed flutter point of the default model.

@@ -19,6 +19,7 @@ mod flutter;
 mod flutter_cli;
 mod flutter_fuzz;
 mod flutter_march;
+mod flutter_sensitivity;
 mod flutter_taper;
 mod hostile;
 mod incremental;

@@ -723,12 +723,12 @@ fn the_aero_block_and_station_chords_are_patched_in_place() {
         .find(|(n, _)| n == "goland_wing.yaml")
         .expect("the Goland wing is shipped");
     let old = parse(&text);
-    let aero = old.aero.expect("it has an aero block");
+    let aero = old.aero.clone().expect("it has an aero block");
     // A value of the block: one line.
     let mut new = old.clone();
     new.aero = Some(wingmodes::model::Aero {
         density: aero.density * 0.5,
-        ..aero
+        ..aero.clone()
     });
     let out = patched(&text, &old, &new);
     assert_eq!(diff(&text, &out).1.len(), 1);

@@ -4,7 +4,8 @@
 //! workbench and nothing else.
 
 use crate::model::{
-    AeroField, Field, FuselageField, Model, PointMassField, StationField, SuspensionField,
+    AeroField, ConditionField, Field, FuselageField, Model, PointMassField, StationField,
+    StructuralDamping, SuspensionField,
 };
 
 /// The columns of the Stations table: every beam quantity of the schema, in order (the
@@ -25,8 +26,28 @@ pub fn airplane_fields(model: &Model) -> Vec<Field> {
     for i in 0..model.point_masses.len() {
         v.extend(PointMassField::ALL.map(|q| Field::PointMass(i, q)));
     }
-    if model.aero.is_some() {
-        v.extend(AeroField::ALL.map(Field::Aero));
+    if let Some(a) = &model.aero {
+        for q in AeroField::ALL {
+            match (q, &a.structural_damping) {
+                // A per-mode list: a row per entry in place of the single value.
+                (AeroField::StructuralDamping, Some(StructuralDamping::PerMode(list))) => {
+                    v.extend((0..list.len()).map(|i| Field::Aero(AeroField::ModeDamping(i))));
+                }
+                _ => v.push(Field::Aero(q)),
+            }
+        }
+        for (i, c) in a.conditions.iter().enumerate() {
+            for q in ConditionField::ALL {
+                let present = match q {
+                    ConditionField::Altitude => c.altitude.is_some(),
+                    ConditionField::Density => c.density.is_some(),
+                    ConditionField::SpeedOfSound => c.speed_of_sound.is_some(),
+                };
+                if present {
+                    v.push(Field::Aero(AeroField::Condition(i, q)));
+                }
+            }
+        }
     }
     v
 }
@@ -62,6 +83,14 @@ pub fn label(field: Field, model: &Model) -> String {
         Field::Aero(AeroField::SpeedPoints) => "V points".into(),
         Field::Aero(AeroField::LiftSlope) => "lift slope".into(),
         Field::Aero(AeroField::Modes) => "flutter modes".into(),
+        Field::Aero(AeroField::StructuralDamping) => "struct. g".into(),
+        Field::Aero(AeroField::ModeDamping(i)) => format!("g mode {}", i + 1),
+        Field::Aero(AeroField::SpeedOfSound) => "sound speed".into(),
+        Field::Aero(AeroField::Condition(i, q)) => match q {
+            ConditionField::Altitude => format!("cond {} alt", i + 1),
+            ConditionField::Density => format!("cond {} rho", i + 1),
+            ConditionField::SpeedOfSound => format!("cond {} sound", i + 1),
+        },
         other => other.to_string(),
     }
 }

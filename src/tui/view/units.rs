@@ -3,7 +3,9 @@
 //! Goland wing writes it). Any other label (`nondimensional`, none) shows no units: the
 //! inputs are only required to be consistent, so a unit would be a guess.
 
-use crate::model::{Field, FuselageField, PointMassField, StationField, SuspensionField};
+use crate::model::{
+    AeroField, ConditionField, Field, FuselageField, PointMassField, StationField, SuspensionField,
+};
 
 pub use crate::units::UnitSystem as System;
 
@@ -65,6 +67,14 @@ impl System {
             Field::PointMass(_, PointMassField::Mass) => Some(n[2]),
             Field::PointMass(_, PointMassField::Me) => Some(n[4]),
             Field::PointMass(_, PointMassField::Im) => Some(n[5]),
+            Field::Aero(AeroField::Density)
+            | Field::Aero(AeroField::Condition(_, ConditionField::Density)) => Some(self.density()),
+            Field::Aero(AeroField::SpeedMax)
+            | Field::Aero(AeroField::SpeedOfSound)
+            | Field::Aero(AeroField::Condition(_, ConditionField::SpeedOfSound)) => {
+                Some(self.speed())
+            }
+            Field::Aero(AeroField::Condition(_, ConditionField::Altitude)) => Some("m"),
             _ => None,
         }
     }
@@ -73,7 +83,10 @@ impl System {
 /// A unit as ASCII (`lb.s2/in2`) for `--ascii`, or as it is.
 pub fn spelled(unit: &str, ascii: bool) -> String {
     if ascii {
-        unit.replace('·', ".").replace('²', "2")
+        unit.replace('·', ".")
+            .replace('²', "2")
+            .replace('³', "3")
+            .replace('⁴', "4")
     } else {
         unit.to_string()
     }
