@@ -17,6 +17,7 @@ mod enrichment;
 mod exact;
 mod flutter;
 mod flutter_cli;
+mod flutter_design;
 mod flutter_fuzz;
 mod flutter_march;
 mod flutter_sensitivity;
