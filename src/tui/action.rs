@@ -73,6 +73,8 @@ pub enum Action {
     ToggleUnits,
     /// The flutter panel (V-g, V-f) in place of the determinant chart, or back.
     ToggleFlutter,
+    /// The flutter boundary in the flutter panel (`F`).
+    ToggleBoundary,
     /// Line editing in the open text prompt.
     Input(InputRequest),
     Accept,

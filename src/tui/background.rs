@@ -32,7 +32,8 @@ use std::thread;
 use std::time::{Duration, Instant};
 
 use crate::estimate::{self, Estimates};
-use crate::flutter::{self, FlutterAnalysis};
+use crate::flutter::sensitivity::FlutterSensitivities;
+use crate::flutter::{self, Air, ConditionResult, FlutterAnalysis};
 
 /// The workbench computes the reference for the first this many elastic modes (about what the
 /// Modes panel shows; 30 ms instead of 100-300 ms for 24); the modes above are bounded from
@@ -52,11 +53,13 @@ pub enum Request {
         model: Box<Model>,
         analysis: Analysis,
     },
-    /// The flutter analysis of the model on its solved modes (the solution on screen).
+    /// The flutter analysis of the model on its solved modes (the solution on screen), with
+    /// what the panels showing it need besides.
     Flutter {
         generation: u64,
         model: Box<Model>,
         solution: Box<Solution>,
+        extras: FlutterExtras,
     },
     /// The same for the baseline (`b` while the current analysis was still pending): its own
     /// slot, so that the edits after it do not drop it, and no quiet time.
@@ -65,6 +68,22 @@ pub enum Request {
         model: Box<Model>,
         solution: Box<Solution>,
     },
+}
+
+/// What a flutter job computes beyond the analysis.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FlutterExtras {
+    /// The flutter speed's sensitivities (`S` with the flutter panel shown).
+    pub sensitivities: bool,
+    /// The flutter boundary at these conditions (`F`).
+    pub boundary: Option<Vec<Air>>,
+}
+
+/// What the extras of a flutter job gave (`None` where they were not asked for).
+#[derive(Debug, Clone, Default)]
+pub struct FlutterExtrasOutcome {
+    pub sensitivities: Option<Result<Box<FlutterSensitivities>, String>>,
+    pub boundary: Option<Result<Vec<ConditionResult>, String>>,
 }
 
 /// The kinds of job: each has its own newest request, quiet time and pending generation.
@@ -124,11 +143,12 @@ pub enum Outcome {
         result: Result<Estimates, String>,
     },
     /// The flutter analysis, or the one-line reason there is none (`baseline`: the answer to
-    /// a [`Request::FlutterBaseline`]).
+    /// a [`Request::FlutterBaseline`]), and its extras.
     Flutter {
         generation: u64,
         baseline: bool,
         result: Result<Box<FlutterAnalysis>, String>,
+        extras: FlutterExtrasOutcome,
     },
 }
 
@@ -173,11 +193,20 @@ fn compute(req: Request) -> Outcome {
             generation,
             model,
             solution,
-        } => Outcome::Flutter {
-            generation,
-            baseline: false,
-            result: analyze(&model, &solution),
-        },
+            extras,
+        } => {
+            let result = analyze(&model, &solution);
+            let extras = match &result {
+                Ok(a) => compute_extras(&model, &solution, a, &extras),
+                Err(_) => FlutterExtrasOutcome::default(),
+            };
+            Outcome::Flutter {
+                generation,
+                baseline: false,
+                result,
+                extras,
+            }
+        }
         Request::FlutterBaseline {
             generation,
             model,
@@ -186,7 +215,35 @@ fn compute(req: Request) -> Outcome {
             generation,
             baseline: true,
             result: analyze(&model, &solution),
+            extras: FlutterExtrasOutcome::default(),
         },
+    }
+}
+
+/// The sensitivities of the flutter point (none without one, or unstable from rest) and the
+/// boundary.
+fn compute_extras(
+    model: &Model,
+    solution: &Solution,
+    a: &FlutterAnalysis,
+    extras: &FlutterExtras,
+) -> FlutterExtrasOutcome {
+    let sensitivities = extras.sensitivities.then(|| match a.flutter {
+        Some(p) if !p.unstable_from_rest => {
+            flutter::sensitivity::flutter_sensitivities(model, solution, &p)
+                .map(Box::new)
+                .map_err(|e| e.to_string())
+        }
+        _ => Err("no flutter point to differentiate".to_string()),
+    });
+    let boundary = extras.boundary.as_ref().map(|airs| {
+        flutter::ModalAero::new(model, solution)
+            .and_then(|m| flutter::analyze_conditions(&m, airs))
+            .map_err(|e| e.to_string())
+    });
+    FlutterExtrasOutcome {
+        sensitivities,
+        boundary,
     }
 }
 

@@ -254,7 +254,7 @@ pub const KEYMAP: &[Binding] = &[
     Binding {
         modes: NORMAL,
         keys: Keys::Each(&[(ch('S'), Action::ToggleSensitivity)]),
-        what: "sensitivities (p/f)(df/dp) of the selected mode, for the column under the cursor",
+        what: "sensitivities (p/f)(df/dp) of the selected mode, for the column under the cursor; with the flutter panel, (p/V)(dV/dp) of the flutter speed, also on the Airplane rows",
         hint: None,
     },
     Binding {
@@ -274,6 +274,12 @@ pub const KEYMAP: &[Binding] = &[
         keys: Keys::Each(&[(ch('f'), Action::ToggleFlutter)]),
         what: "flutter panel: V-g, V-f in place of the determinant chart (aero data)",
         hint: Some((1, "flutter", 8)),
+    },
+    Binding {
+        modes: NORMAL,
+        keys: Keys::Each(&[(ch('F'), Action::ToggleBoundary)]),
+        what: "flutter boundary: flutter and divergence speeds vs altitude (or density) of the model as edited, in the flutter panel",
+        hint: None,
     },
     Binding {
         modes: NORMAL,

@@ -190,6 +190,44 @@ fn flutter_panel_120x40() {
 }
 
 #[test]
+fn flutter_sensitivities_with_s_120x40() {
+    // `S` with the flutter panel: the flutter speed's sensitivities to the column under the
+    // cursor (here GJ: torsional stiffness raises it, most at the root) and, on the
+    // transport wing, on the Airplane rows (the engine, the fuselage).
+    // From the x/L column (h at the first column stays there): five to GJ, seven to ea.
+    let t = text(&goland_with("fShhhhhhhhlllll"), 120, 40);
+    assert!(t.contains("(p/V)(dV/dp) of flutter, GJ"), "{t}");
+    assert!(t.contains("501.0e-3"), "GJ at the root, +0.501:\n{t}");
+    assert!(t.contains("raises V"), "{t}");
+    insta::assert_snapshot!("flutter_sensitivities_goland_120x40", t);
+    // The cursor reaches chord and ea.
+    let t = text(&goland_with("fShhhhhhhhlllllll"), 120, 40);
+    assert!(t.contains("of flutter, ea"), "{t}");
+    assert!(t.contains("-476.7e-3"), "ea at the tip:\n{t}");
+    let mut tr = App::new(
+        crate::common::transport_with_aero(),
+        None,
+        "transport_wing.yaml".into(),
+    );
+    tr.set_color(false);
+    replay(&mut tr, &input::parse("fS<Tab>").unwrap());
+    let t = text(&tr, 140, 40);
+    assert!(t.contains("engine mass"), "{t}");
+    insta::assert_snapshot!("flutter_sensitivities_transport_140x40", t);
+}
+
+#[test]
+fn flutter_boundary_with_f_100x30() {
+    let t = text(&goland_with("F"), 100, 30);
+    assert!(t.contains("Flutter boundary vs altitude"), "{t}");
+    assert!(t.contains("F 137.3 m/s at 0 km, 277.3 m/s at 14 km"), "{t}");
+    insta::assert_snapshot!("flutter_boundary_100x30", t);
+    // Back to V-g, V-f.
+    let t = text(&goland_with("FF"), 100, 30);
+    assert!(t.contains("Flutter V-g V-f"), "{t}");
+}
+
+#[test]
 fn flutter_panel_after_baseline_and_edit_120x40() {
     // Baseline, then GJ of both stations up by 5 % three times: later flutter, its change.
     let t = text(&goland_with("fbllll+++j+++"), 120, 40);

@@ -510,6 +510,7 @@ fn a_burst_of_edits_costs_one_flutter_analysis() {
             generation,
             model: Box::new(m.clone()),
             solution: Box::new(sol.clone()),
+            extras: Default::default(),
         });
     }
     assert!(bg.pending());

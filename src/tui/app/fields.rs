@@ -12,9 +12,24 @@ use crate::model::{
 /// aerodynamic section data is not shown yet).
 pub const STATION_COLUMNS: [StationField; StationField::BEAM.len()] = StationField::BEAM;
 
-/// The station quantity of a Stations column (the last one past the end).
+/// The station quantity of a Stations column (the last one past the end). Past the beam
+/// quantities come the aerodynamic ones, chord and ea: columns the flutter sensitivities reach
+/// ([`station_columns`]).
 pub fn station_column(col: usize) -> StationField {
-    STATION_COLUMNS[col.min(STATION_COLUMNS.len() - 1)]
+    if col < STATION_COLUMNS.len() {
+        return STATION_COLUMNS[col];
+    }
+    StationField::AERO[(col - STATION_COLUMNS.len()).min(StationField::AERO.len() - 1)]
+}
+
+/// How many Stations columns the cursor reaches: the beam quantities, and chord and ea while
+/// the flutter speed's sensitivities are shown.
+pub fn station_columns(app: &crate::tui::app::App) -> usize {
+    if app.flutter_sensitivity_shown() {
+        STATION_COLUMNS.len() + StationField::AERO.len()
+    } else {
+        STATION_COLUMNS.len()
+    }
 }
 
 /// The rows of the Airplane panel for a model: geometry, fuselage, spring, four rows per

@@ -15,6 +15,8 @@ use crate::determinant::{Method, Sweep};
 use crate::error::{FieldError, Rule, SolveError, Value};
 use crate::estimate::Estimates;
 use crate::flutter::FlutterAnalysis;
+use crate::flutter::sensitivity::FlutterSensitivities;
+use crate::flutter::{Air, ConditionResult};
 use crate::model::{
     ChangedOnDisk, EMBEDDED_EXAMPLE, EMBEDDED_NAME, Field, FileIdentity, Layout, LoadedModel,
     Model, OriginalText, PointMass, SaveText, Saved, Station, StationField, num,
@@ -22,7 +24,7 @@ use crate::model::{
 use crate::sensitivity::{self, Sensitivities};
 use crate::solver::{Analysis, DEFAULT_SWEEP_POINTS, Solution, Solver, sweep_points};
 use crate::tracking::{Baseline, Tracking};
-use crate::tui::background::{Background, Outcome, Request};
+use crate::tui::background::{Background, FlutterExtras, Outcome, Request};
 use crate::tui::event::Waker;
 use crate::tui::keymap;
 
@@ -273,6 +275,11 @@ pub struct App {
     pub(super) flutter_panel: bool,
     /// The newest flutter analysis received and the generation it belongs to.
     flutter: Option<(u64, Result<Box<FlutterAnalysis>, String>)>,
+    /// The flutter panel shows the flutter boundary (`F`) in place of V-g, V-f.
+    pub(super) flutter_boundary: bool,
+    /// The newest flutter-speed sensitivities and boundary received, with their generations.
+    flutter_sensitivities: Option<(u64, Result<Box<FlutterSensitivities>, String>)>,
+    boundary: Option<(u64, Result<Vec<ConditionResult>, String>)>,
     /// The baseline's generation and, once its analysis is in, its flutter speed (`None`
     /// inside: none in range, or no analysis).
     baseline_flutter: Option<(u64, Option<Option<f64>>)>,
@@ -322,6 +329,9 @@ impl App {
             estimates: None,
             flutter_panel: false,
             flutter: None,
+            flutter_boundary: false,
+            flutter_sensitivities: None,
+            boundary: None,
             baseline_flutter: None,
         };
         if app.resolve().is_ok() {
@@ -550,6 +560,83 @@ impl App {
         });
     }
 
+    /// `F`: the flutter boundary (flutter and divergence speeds against altitude or density)
+    /// in the flutter panel, or back to V-g, V-f; the flutter panel is shown if it was not.
+    pub(super) fn toggle_boundary(&mut self) {
+        if !self.has_aero() {
+            return self.toggle_flutter();
+        }
+        if !self.flutter_panel {
+            self.flutter_panel = true;
+            self.flutter_boundary = true;
+        } else {
+            self.flutter_boundary = !self.flutter_boundary;
+        }
+        self.info(if self.flutter_boundary {
+            "flutter boundary: flutter and divergence speeds vs altitude (F: V-g, V-f)"
+        } else {
+            "flutter panel: damping g and frequency vs speed (F: flutter boundary)"
+        });
+        self.request_flutter_extras();
+    }
+
+    /// Whether the flutter panel shows the boundary.
+    pub fn boundary_shown(&self) -> bool {
+        self.flutter_shown() && self.flutter_boundary
+    }
+
+    /// Whether the Stations and Airplane panels show the flutter speed's sensitivities (`S`
+    /// with the flutter panel shown).
+    pub fn flutter_sensitivity_shown(&self) -> bool {
+        self.show_sensitivity && self.flutter_shown()
+    }
+
+    /// The newest flutter-speed sensitivities received, and whether they belong to the
+    /// solution on screen.
+    pub fn flutter_sensitivities(
+        &self,
+    ) -> Option<(&Result<Box<FlutterSensitivities>, String>, bool)> {
+        self.flutter_sensitivities
+            .as_ref()
+            .map(|(g, r)| (r, *g == self.generation))
+    }
+
+    /// The newest flutter boundary received, and whether it belongs to the solution on screen.
+    pub fn boundary(&self) -> Option<(&Result<Vec<ConditionResult>, String>, bool)> {
+        self.boundary
+            .as_ref()
+            .map(|(g, r)| (r, *g == self.generation))
+    }
+
+    /// What the next flutter job computes besides the analysis, for the panels shown.
+    fn flutter_extras(&self) -> FlutterExtras {
+        FlutterExtras {
+            sensitivities: self.flutter_sensitivity_shown(),
+            boundary: self.boundary_shown().then(|| boundary_airs(&self.model)),
+        }
+    }
+
+    /// After `S` or `F`: the current generation's flutter job again, with the extras now shown,
+    /// where they are missing.
+    pub(super) fn request_flutter_extras(&mut self) {
+        let extras = self.flutter_extras();
+        let have = |g: Option<u64>| g == Some(self.generation);
+        let missing = (extras.sensitivities
+            && !have(self.flutter_sensitivities.as_ref().map(|(g, _)| *g)))
+            || (extras.boundary.is_some() && !have(self.boundary.as_ref().map(|(g, _)| *g)));
+        if !missing || self.solve_error.is_some() {
+            return;
+        }
+        if let Some(sol) = &self.solution {
+            self.background.submit(Request::Flutter {
+                generation: self.generation,
+                model: Box::new(self.model.clone()),
+                solution: Box::new(sol.clone()),
+                extras,
+            });
+        }
+    }
+
     /// Whether a background job (the current estimates) has not answered yet.
     pub fn background_pending(&self) -> bool {
         self.background.pending()
@@ -584,8 +671,24 @@ impl App {
                     }
                 }
                 Outcome::Flutter {
-                    generation, result, ..
+                    generation,
+                    result,
+                    extras,
+                    ..
                 } => {
+                    if let Some(x) = extras.sensitivities
+                        && self
+                            .flutter_sensitivities
+                            .as_ref()
+                            .is_none_or(|(g, _)| generation >= *g)
+                    {
+                        self.flutter_sensitivities = Some((generation, x));
+                    }
+                    if let Some(x) = extras.boundary
+                        && self.boundary.as_ref().is_none_or(|(g, _)| generation >= *g)
+                    {
+                        self.boundary = Some((generation, x));
+                    }
                     if let Some((g, known @ None)) = &mut self.baseline_flutter
                         && *g == generation
                     {
@@ -960,6 +1063,7 @@ impl App {
                         generation: self.generation,
                         model: Box::new(self.model.clone()),
                         solution: Box::new(sol.clone()),
+                        extras: self.flutter_extras(),
                     });
                 }
                 self.sweep = Some(sweep);
@@ -1240,6 +1344,45 @@ fn blame_edited(e: FieldError, change: &Change, model: &Model) -> FieldError {
     }
 }
 
+/// The conditions of the flutter boundary: the model's own (`aero.conditions`), or else 0 to
+/// 20 km every 2 km of the standard atmosphere in a known unit system (without the altitudes
+/// where `speed_max` would pass the compressibility limit), or else the model's density times
+/// 1 down to 0.1.
+pub fn boundary_airs(model: &Model) -> Vec<Air> {
+    let own = crate::flutter::air_of(model);
+    if !own.is_empty() {
+        return own;
+    }
+    let Some(aero) = &model.aero else {
+        return Vec::new();
+    };
+    match crate::units::UnitSystem::of(&model.units) {
+        Some(system) => (0..=10)
+            .map(|i| 2000.0 * i as f64)
+            .map(|h| {
+                let (density, sound) = crate::atmosphere::isa_in(h, system);
+                Air {
+                    altitude_m: Some(h),
+                    density,
+                    speed_of_sound: aero.speed_of_sound.map(|_| sound),
+                }
+            })
+            .filter(|a| {
+                a.speed_of_sound.is_none_or(|c| {
+                    aero.speed_max * model.sweep().cos().abs() / c <= crate::model::MACH_LIMIT
+                })
+            })
+            .collect(),
+        None => (0..10)
+            .map(|i| Air {
+                altitude_m: None,
+                density: aero.density * (1.0 - 0.1 * i as f64),
+                speed_of_sound: aero.speed_of_sound,
+            })
+            .collect(),
+    }
+}
+
 /// The flutter speed of an analysis (`None`: no flutter point in range, or no analysis).
 fn flutter_speed(r: &Result<Box<FlutterAnalysis>, String>) -> Option<f64> {
     r.as_ref().ok().and_then(|a| a.flutter).map(|p| p.speed)
@@ -1302,6 +1445,7 @@ mod tests {
             generation,
             baseline: false,
             result: Err(what.to_string()),
+            extras: Default::default(),
         };
         a.store(vec![outcome(g, "current"), outcome(g - 1, "stale")]);
         let (r, current) = a.flutter().unwrap();

@@ -4,7 +4,7 @@
 use tui_input::Input;
 
 use super::expr::{self, EditExpr};
-use super::fields::{self, STATION_COLUMNS};
+use super::fields;
 use super::state::{App, Change, Effect, InputMode, MAX_PROMPT_CHARS, Panel};
 use crate::model::{Field, MAX_MODES, PointMass, PointMassField, StationField, num};
 use crate::solver::Analysis;
@@ -109,11 +109,17 @@ fn act(app: &mut App, action: Action) -> Effect {
         }
         Action::ToggleSensitivity => {
             app.show_sensitivity = !app.show_sensitivity;
-            app.info(if app.show_sensitivity {
-                "sensitivities: (p/f)(df/dp) of the selected mode, for the column under the cursor"
-            } else {
-                "sensitivities hidden"
+            app.info(match (app.show_sensitivity, app.flutter_shown()) {
+                (true, true) => {
+                    "sensitivities: (p/V)(dV/dp) of the flutter speed, for the column under the cursor and on the Airplane rows"
+                }
+                (true, false) => {
+                    "sensitivities: (p/f)(df/dp) of the selected mode, for the column under the cursor"
+                }
+                (false, _) => "sensitivities hidden",
             });
+            app.request_flutter_extras();
+            app.col = app.col.min(fields::station_columns(app) - 1);
         }
         Action::Undo => travel(app, true),
         Action::Redo => travel(app, false),
@@ -144,7 +150,12 @@ fn act(app: &mut App, action: Action) -> Effect {
         }
         Action::Help => app.mode = InputMode::Help { scroll: 0 },
         Action::ToggleUnits => app.show_rad = !app.show_rad,
-        Action::ToggleFlutter => app.toggle_flutter(),
+        Action::ToggleFlutter => {
+            app.toggle_flutter();
+            app.request_flutter_extras();
+            app.col = app.col.min(fields::station_columns(app) - 1);
+        }
+        Action::ToggleBoundary => app.toggle_boundary(),
         Action::Input(req) => input(app, req),
         Action::Accept => return accept(app),
         Action::Cancel => cancel(app),
@@ -423,7 +434,7 @@ fn move_cursor(app: &mut App, d: Dir) {
         Panel::Stations => match d {
             Dir::Up | Dir::Down => app.row = step(app.row, d == Dir::Up, app.model.stations.len()),
             Dir::Left | Dir::Right => {
-                app.col = step(app.col, d == Dir::Left, STATION_COLUMNS.len())
+                app.col = step(app.col, d == Dir::Left, fields::station_columns(app))
             }
         },
         Panel::Airplane => {

@@ -1,7 +1,8 @@
 //! The Airplane panel: semispan, sweep, fuselage, spring, then each point mass's x/L, mass,
 //! me and Im, every value editable; units beside the values when the panel is wide enough and
 //! the model's system is known. `i` adds a point mass and `d` deletes the one under the
-//! cursor while this panel has the focus.
+//! cursor while this panel has the focus. With the flutter speed's sensitivities shown (`S`
+//! with the flutter panel), the rows that have one carry its signed bar in place of the unit.
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Rect};
@@ -9,6 +10,8 @@ use ratatui::widgets::{Cell, Paragraph, Row, Table, TableState};
 
 use super::Theme;
 use super::units::{System, spelled};
+use crate::flutter::sensitivity::FlutterSensitivities;
+use crate::model::{AeroField, Field, FuselageField, PointMassField, SuspensionField};
 use crate::tui::action::Action;
 use crate::tui::app::{App, Panel, fields};
 use crate::tui::format::eng_fit;
@@ -31,7 +34,40 @@ pub fn wanted_width(app: &App) -> u16 {
         .chain(SUMMARY_LABELS.iter().map(|l| l.chars().count()))
         .max()
         .unwrap_or(0) as u16;
-    (longest + 1 + VALUE_W + 2).clamp(WIDTH, MAX_WIDTH)
+    // With the flutter speed's sensitivities, room for their bars.
+    let bars = if app.flutter_sensitivity_shown() {
+        BAR_W + 1
+    } else {
+        0
+    };
+    (longest + 1 + VALUE_W + 2 + bars).clamp(WIDTH, MAX_WIDTH)
+}
+
+/// Width of the sensitivity bars (odd: an axis in the middle).
+const BAR_W: u16 = 11;
+
+/// The flutter-speed sensitivity of an Airplane row, where it has one.
+fn field_sensitivity(s: &FlutterSensitivities, field: Field) -> Option<f64> {
+    match field {
+        Field::PointMass(i, q) => {
+            let p = s.point_masses.get(i)?;
+            Some(match q {
+                PointMassField::Mass => p.mass,
+                PointMassField::Me => p.me,
+                PointMassField::Im => p.im,
+                PointMassField::X => p.x,
+            })
+        }
+        Field::Fuselage(q) => Some(match q {
+            FuselageField::Mass => s.fuselage.mass,
+            FuselageField::E => s.fuselage.e,
+            FuselageField::PitchInertia => s.fuselage.pitch_inertia,
+            FuselageField::RollInertia => s.fuselage.roll_inertia,
+        }),
+        Field::Suspension(SuspensionField::Stiffness) => Some(s.fuselage.suspension_stiffness),
+        Field::Aero(AeroField::Density) => Some(s.density),
+        _ => None,
+    }
 }
 
 /// The read-only rows of the mass summary under the fields
@@ -116,6 +152,28 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             Cell::from(format!("{:>9}", eng_fit(v, 9))).style(theme.dim()),
         ])
     });
+    // With the flutter speed's sensitivities (`S`, flutter panel): a signed bar in place of
+    // the units, on the rows that have one (point masses, fuselage, spring).
+    let flutter_sens = app
+        .flutter_sensitivity_shown()
+        .then(|| app.flutter_sensitivities())
+        .flatten()
+        .and_then(|(r, _)| r.as_ref().ok());
+    let sens_of = |field| flutter_sens.and_then(|s| field_sensitivity(s, field));
+    let bar_w = (inner
+        .width
+        .saturating_sub(label_w.min(LABEL_W) + VALUE_W + 2) as usize)
+        | 1;
+    let bar_max = fields
+        .iter()
+        .filter_map(|&fl| sens_of(fl))
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let with_bars = flutter_sens.is_some() && bar_w >= 3;
+    let label_w = if with_bars {
+        label_w.min(LABEL_W)
+    } else {
+        label_w
+    };
     let rows = fields.iter().enumerate().map(|(i, &field)| {
         let value = Cell::from(format!("{:>9}", eng_fit(app.value_of(field), 9)));
         let value = if focused && i == app.air_row() {
@@ -124,13 +182,19 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             value
         };
         let mut cells = vec![Cell::from(fields::label(field, model)), value];
-        if with_units {
+        if with_bars {
+            cells.push(Cell::from(sens_of(field).map_or(String::new(), |v| {
+                super::stations::signed_bar(v, bar_max, bar_w, theme.ascii())
+            })));
+        } else if with_units {
             cells.push(Cell::from(units[i].clone()).style(theme.dim()));
         }
         Row::new(cells)
     });
     let mut widths = vec![Constraint::Length(label_w), Constraint::Length(VALUE_W)];
-    if with_units {
+    if with_bars {
+        widths.push(Constraint::Length(bar_w as u16));
+    } else if with_units {
         widths.push(Constraint::Length(unit_w));
     }
     // The mass summary follows the fields (after the add/delete hint's line when that shows).

@@ -204,6 +204,8 @@ struct Chart {
     hi: f64,
     /// The value drawn as a horizontal line (g = 0), if any.
     zero_line: bool,
+    /// The structural damping lines `g = g_s` (none without structural damping).
+    required: Vec<f64>,
     /// The flutter point on this chart, marked with a glyph.
     point: Option<(f64, f64)>,
     /// The marker labels (`F 137.3`, `D 252.7`) go on this chart's top row.
@@ -211,25 +213,48 @@ struct Chart {
 }
 
 impl Chart {
+    /// V-g: each branch's `g + g_s`, its damping without the structure's share (just `g`
+    /// without structural damping), against the lines `g = g_s` of the branches drawn (zero
+    /// without it): the flutter point is where a branch crosses its line.
     fn damping(a: &FlutterAnalysis, n: usize) -> Chart {
         let curves: Vec<(usize, Pieces)> = a.branches[..n]
             .iter()
-            .map(|b| (b.branch, pieces(&a.speeds, b.damping.iter().copied())))
+            .map(|b| {
+                let gs = b.structural_damping;
+                (
+                    b.branch,
+                    pieces(&a.speeds, b.damping.iter().map(|g| g.map(|g| g + gs))),
+                )
+            })
             .collect();
+        let mut required: Vec<f64> = a.branches[..n]
+            .iter()
+            .filter(|b| !b.rigid)
+            .map(|b| b.structural_damping)
+            .filter(|&g| g != 0.0)
+            .collect();
+        required.sort_by(f64::total_cmp);
+        required.dedup();
         let values = curves.iter().flat_map(|(_, p)| p.iter().flatten());
-        let (mut lo, mut hi) = (0.0f64, 0.0f64);
+        let (mut lo, mut hi) = (0.0f64, required.last().copied().unwrap_or(0.0));
         for &(_, g) in values {
             lo = lo.min(g);
             hi = hi.max(g);
         }
         let lo = -nice_up((-lo).clamp(0.05, G_CLIP));
         let hi = nice_up(hi.clamp(0.05, G_CLIP));
+        let at = a.flutter.map(|p| {
+            a.branches
+                .get(p.index)
+                .map_or(0.0, |b| b.structural_damping)
+        });
         Chart {
             curves,
             lo,
             hi,
             zero_line: true,
-            point: a.flutter.map(|p| (p.speed, 0.0)),
+            required,
+            point: a.flutter.zip(at).map(|(p, g)| (p.speed, g)),
             labels: true,
         }
     }
@@ -254,6 +279,7 @@ impl Chart {
             lo: 0.0,
             hi: nice_up(top * 1.05),
             zero_line: false,
+            required: Vec::new(),
             point: a
                 .flutter
                 .map(|p| (p.speed, if rad { p.omega } else { hz(p.omega) })),
@@ -325,6 +351,9 @@ fn draw_chart(f: &mut Frame, plot: Rect, chart: &Chart, marks: &Marks, app: &App
             if !app.ascii() {
                 if chart.zero_line {
                     ctx.draw(&CLine::new(0.0, 0.0, vmax, 0.0, theme.marker_color(false)));
+                }
+                for &g in &chart.required {
+                    ctx.draw(&CLine::new(0.0, g, vmax, g, theme.marker_color(true)));
                 }
                 if let Some((v, _)) = &marks.divergence {
                     ctx.draw(&CLine::new(*v, lo, *v, hi, theme.marker_color(false)));
@@ -419,6 +448,12 @@ fn ascii_lines(f: &mut Frame, snap: &Snap, chart: &Chart, marks: &Marks) {
         let (_, row) = cell_of(0.0, 0.0);
         for x in plot.x..plot.x + plot.width {
             put(x, row, "-");
+        }
+    }
+    for &g in &chart.required {
+        let (_, row) = cell_of(0.0, g);
+        for x in plot.x..plot.x + plot.width {
+            put(x, row, "=");
         }
     }
     for (v, _) in [&marks.flutter, &marks.divergence].into_iter().flatten() {
@@ -520,7 +555,183 @@ fn summary(a: &FlutterAnalysis, unit: Option<&str>, rad: bool, width: usize) -> 
         .join(", ")
 }
 
+/// The flutter boundary (`F`): the flutter speed `F` and the divergence speed `D` of the model
+/// as edited against altitude (km) or, for a model without a known unit system, against the
+/// density; a gap where there is none up to `speed_max`.
+fn draw_boundary(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    let unit = app
+        .flutter()
+        .and_then(|(r, _)| r.as_ref().ok())
+        .and_then(|a| speed_unit(&a.units));
+    let Some((result, current)) = app.boundary() else {
+        let block = theme.block("Flutter boundary (computing)", false);
+        let inner = block.inner(area);
+        f.render_widget(block, area);
+        f.render_widget(
+            Paragraph::new("computing the flutter boundary...").style(theme.dim()),
+            inner,
+        );
+        return;
+    };
+    let updating = if current { "" } else { " (updating)" };
+    let rows = match result {
+        Ok(r) => r,
+        Err(e) => {
+            let block = theme.block(format!("Flutter boundary{updating}"), false);
+            let inner = block.inner(area);
+            f.render_widget(block, area);
+            f.render_widget(
+                Paragraph::new(format!("no flutter boundary: {e}"))
+                    .style(theme.error())
+                    .wrap(Wrap { trim: true }),
+                inner,
+            );
+            return;
+        }
+    };
+    let by_altitude = rows.iter().all(|r| r.altitude_m.is_some());
+    let xs: Vec<f64> = rows
+        .iter()
+        .map(|r| r.altitude_m.map_or(r.density, |h| h / 1000.0))
+        .collect();
+    let title = if by_altitude {
+        format!("Flutter boundary vs altitude{updating}")
+    } else {
+        format!("Flutter boundary vs density{updating}")
+    };
+    let block = theme.block(title, false);
+    let inner = block.inner(area);
+    f.render_widget(block, area);
+    if inner.width < 20 || inner.height < 6 || rows.is_empty() {
+        return;
+    }
+    let flutter: Vec<Option<f64>> = rows
+        .iter()
+        .map(|r| r.flutter.filter(|p| !p.unstable_from_rest).map(|p| p.speed))
+        .collect();
+    let divergence: Vec<Option<f64>> = rows.iter().map(|r| r.divergence.map(|d| d.speed)).collect();
+    let vmax = app
+        .model()
+        .aero
+        .as_ref()
+        .map_or(1.0, |a| a.speed_max)
+        .max(f64::MIN_POSITIVE);
+    let (x0, x1) = xs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    let (x0, x1) = if x1 > x0 {
+        (x0, x1)
+    } else {
+        (x0 - 0.5, x0 + 0.5)
+    };
+    let [sum, plotrow, axis] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Min(2),
+        Constraint::Length(1),
+    ])
+    .areas(inner);
+    let first_last = |v: &[Option<f64>]| {
+        let pts: Vec<(f64, f64)> = xs
+            .iter()
+            .zip(v)
+            .filter_map(|(&x, s)| s.map(|s| (x, s)))
+            .collect();
+        pts.first().copied().zip(pts.last().copied())
+    };
+    let xunit = if by_altitude { "km" } else { "" };
+    let text = match first_last(&flutter) {
+        Some(((xa, va), (xb, vb))) => format!(
+            "F {} at {} {xunit}, {} at {} {xunit}",
+            with_unit(va, unit),
+            short_x(xa),
+            with_unit(vb, unit),
+            short_x(xb)
+        ),
+        None => format!("no flutter below {}", with_unit(vmax, unit)),
+    };
+    f.render_widget(Paragraph::new(text), sum);
+    let [ylab, plot] =
+        Layout::horizontal([Constraint::Length(YLAB), Constraint::Min(1)]).areas(plotrow);
+    let ascii = app.ascii();
+    let canvas = Canvas::default()
+        .marker(theme.marker())
+        .x_bounds([x0, x1])
+        .y_bounds([0.0, vmax])
+        .paint(|ctx: &mut Context| {
+            for (series, colour) in [
+                (&flutter, theme.marker_color(true)),
+                (&divergence, theme.marker_color(false)),
+            ] {
+                for (w, v) in xs.windows(2).zip(series.windows(2)) {
+                    if let (Some(a), Some(b)) = (v[0], v[1]) {
+                        ctx.draw(&CLine::new(w[0], a, w[1], b, colour));
+                    }
+                }
+            }
+            ctx.layer();
+            for (series, glyph) in [(&flutter, "F"), (&divergence, "D")] {
+                for (&x, v) in xs.iter().zip(series.iter()) {
+                    if let Some(v) = v
+                        && *v <= vmax
+                    {
+                        ctx.print(x, *v, Span::styled(glyph, theme.header()));
+                    }
+                }
+            }
+        });
+    f.render_widget(canvas, plot);
+    let buf = f.buffer_mut();
+    let w = YLAB as usize - 1;
+    buf.set_string(ylab.x, ylab.y, format!("{:>w$}", speed(vmax)), theme.dim());
+    if ylab.height >= 3 {
+        let u = unit.unwrap_or("V");
+        buf.set_string(ylab.x, ylab.y + 1, format!("{u:>w$}"), theme.dim());
+    }
+    if ylab.height >= 2 {
+        buf.set_string(
+            ylab.x,
+            ylab.y + ylab.height - 1,
+            format!("{:>w$}", "0"),
+            theme.dim(),
+        );
+    }
+    let axis = Rect::new(plot.x, axis.y, plot.width, 1);
+    let left = short_x(x0);
+    let right = if by_altitude {
+        format!("{} km altitude", short_x(x1))
+    } else {
+        format!("{} density", short_x(x1))
+    };
+    buf.set_string(axis.x, axis.y, &left, theme.dim());
+    let rx = (axis.x + axis.width).saturating_sub(right.chars().count() as u16);
+    buf.set_string(rx, axis.y, &right, theme.dim());
+    let legend = if ascii {
+        "F flutter D divergence"
+    } else {
+        "F flutter  D divergence"
+    };
+    let lx = axis.x + (axis.width.saturating_sub(legend.len() as u16)) / 2;
+    if lx >= axis.x + left.len() as u16 + 2 && lx + legend.len() as u16 + 2 <= rx {
+        buf.set_string(lx, axis.y, legend, theme.dim());
+    }
+}
+
+/// An abscissa of the boundary: an altitude in km or a density, to 3 figures.
+fn short_x(x: f64) -> String {
+    let s = crate::report::sig(x, 3);
+    if s.contains('.') && !s.contains('e') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    if app.boundary_shown() {
+        return draw_boundary(f, area, app, theme);
+    }
     let Some((result, current)) = app.flutter() else {
         let block = theme.block("Flutter (computing)", false);
         let inner = block.inner(area);
@@ -592,7 +803,19 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let [fl, fp] = Layout::horizontal([Constraint::Length(YLAB), Constraint::Min(1)]).areas(vf);
     draw_chart(f, gp, &damping, &marks, app, theme);
     draw_chart(f, fp, &frequency, &marks, app, theme);
-    y_labels(f, gl, &damping, &format!("{:+.2}", damping.hi), "g", theme);
+    let g_label = if damping.required.is_empty() {
+        "g"
+    } else {
+        "g+gs"
+    };
+    y_labels(
+        f,
+        gl,
+        &damping,
+        &format!("{:+.2}", damping.hi),
+        g_label,
+        theme,
+    );
     y_labels(
         f,
         fl,

@@ -4,6 +4,9 @@
 //! a signed bar (left of the axis: more of it lowers the frequency; right: raises it), drawn
 //! with glyphs so that it reads without colour and in ASCII.
 //!
+//! With the flutter panel shown, `S` shows the logarithmic sensitivities `(p/V)(∂V/∂p)` of the
+//! flutter speed instead, and the cursor reaches the chord and ea columns as well.
+//!
 //! The units are under the names when the model's `units` label is a known system, and the
 //! selected rows (`V`) are marked in the cursor's column.
 
@@ -14,9 +17,10 @@ use ratatui::widgets::{Cell, Paragraph, Row, Table, TableState};
 
 use super::Theme;
 use super::units::{System, spelled};
+use crate::flutter::sensitivity::FlutterSensitivities;
 use crate::model::StationField;
 use crate::sensitivity::Sensitivities;
-use crate::tui::app::fields::STATION_COLUMNS;
+use crate::tui::app::fields::{self, STATION_COLUMNS};
 use crate::tui::app::{App, Panel};
 use crate::tui::format::eng_fit;
 
@@ -78,6 +82,9 @@ fn header_line(texts: &[String], value_w: u16) -> String {
 }
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    if app.flutter_sensitivity_shown() {
+        return draw_flutter_sensitivity(f, area, app, theme);
+    }
     if app.show_sensitivity() {
         return draw_sensitivity(f, area, app, theme);
     }
@@ -229,6 +236,111 @@ pub fn signed_bar(v: f64, max: f64, width: usize, ascii: bool) -> String {
         out.push(if v > 0.0 && k < n { fill } else { ' ' });
     }
     out
+}
+
+/// The flutter-speed sensitivity of station `i` to the quantity `q` (None for x).
+fn station_flutter_sensitivity(s: &FlutterSensitivities, i: usize, q: StationField) -> Option<f64> {
+    let x = s.stations.get(i)?;
+    match q {
+        StationField::M => Some(x.m),
+        StationField::Me => Some(x.me),
+        StationField::Im => Some(x.im),
+        StationField::Ei => Some(x.ei),
+        StationField::Gj => Some(x.gj),
+        StationField::Chord => Some(x.chord),
+        StationField::Ea => Some(x.ea),
+        StationField::X => None,
+    }
+}
+
+/// The flutter-speed sensitivity view of the Stations panel (`S` with the flutter panel shown):
+/// `(p/V)(∂V/∂p)` of each station's value in the column under the cursor, which here reaches
+/// chord and ea too; from the background worker, the previous one marked until the current
+/// arrives.
+fn draw_flutter_sensitivity(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    let focused = app.focus() == Panel::Stations;
+    let stations = &app.model().stations;
+    let q = fields::station_column(app.col());
+    let sens = app.flutter_sensitivities();
+    let (s, title) = match sens {
+        Some((Ok(s), current)) => (
+            Some(s.as_ref()),
+            format!(
+                "Stations: (p/V)(dV/dp) of flutter, {}{}",
+                q.name(),
+                if current { "" } else { " ~" }
+            ),
+        ),
+        Some((Err(e), _)) => (None, format!("Stations: no flutter sensitivity: {e}")),
+        None => (
+            None,
+            "Stations: flutter sensitivities (computing)".to_string(),
+        ),
+    };
+    let block = theme.block_fit(
+        &[title, format!("dV/dp, {}", q.name())],
+        area.width,
+        focused,
+    );
+    let inner = area.width.saturating_sub(2) as usize;
+    let bar_w = inner.saturating_sub(X_WIDTH as usize + 2 * (VALUE_WIDTH as usize + 1) + 1) | 1;
+    let half = bar_w / 2;
+    let axis = if app.ascii() { '|' } else { '│' };
+    let header = Row::new(vec![
+        Cell::from("   x/L"),
+        Cell::from(format!("{:>9}", q.name())),
+        Cell::from(format!("{:>9}", "p/V dV/dp")),
+        Cell::from(if q == StationField::X {
+            "x: a position (h/l: m ... GJ, chord, ea)".to_string()
+        } else {
+            format!("{:>half$}{axis}{:<half$}", "lowers V ", " raises V")
+        }),
+    ])
+    .style(theme.header());
+    let max = s.map_or(0.0, |s| {
+        (0..stations.len())
+            .filter_map(|i| station_flutter_sensitivity(s, i, q))
+            .fold(0.0f64, |m, v| m.max(v.abs()))
+    });
+    let visible = (area.height.saturating_sub(3) as usize).max(1);
+    let first = (app.row() + 1).saturating_sub(visible);
+    let rows = stations
+        .iter()
+        .enumerate()
+        .skip(first)
+        .take(visible)
+        .map(|(r, st)| {
+            let v = s.and_then(|s| station_flutter_sensitivity(s, r, q));
+            let value = match st.get(q) {
+                Some(v) if q == StationField::X => format!("{v:>6.4}"),
+                Some(v) => format!("{:>9}", eng_fit(v, 9)),
+                None => format!("{:>9}", ""),
+            };
+            let cell = Cell::from(value);
+            let cell = if focused && r == app.row() {
+                cell.style(theme.cursor())
+            } else {
+                cell
+            };
+            Row::new(vec![
+                Cell::from(format!("{:>6.4}", st.x)),
+                cell,
+                Cell::from(v.map_or(String::new(), |v| format!("{:>9}", eng_fit(v, 9)))),
+                Cell::from(v.map_or(String::new(), |v| signed_bar(v, max, bar_w, app.ascii()))),
+            ])
+        });
+    let widths = [
+        Constraint::Length(X_WIDTH),
+        Constraint::Length(VALUE_WIDTH),
+        Constraint::Length(VALUE_WIDTH),
+        Constraint::Min(0),
+    ];
+    let table = Table::new(rows, widths)
+        .header(header)
+        .block(block)
+        .column_spacing(1);
+    let mut state = TableState::default().with_selected(Some(app.row() - first));
+    f.render_stateful_widget(table, area, &mut state);
 }
 
 /// The sensitivity view of the Stations panel (`S`).
