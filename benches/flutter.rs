@@ -1,6 +1,7 @@
-//! Speed of the flutter analysis (issue 11's target, median on the 2-core reference machine):
-//! the Goland wing, 8 modes and 200 speeds, p-k with the flutter point and divergence,
-//! ≤ 30 ms. Also: the same with the k-method cross-check (what `wingmodes flutter` runs), the
+//! Speed of the flutter analysis (medians on the 2-core reference machine): the Goland wing,
+//! 8 modes and 200 speeds, the adaptive p-k march with every crossing refined, divergence,
+//! ≤ 30 ms; a 10-condition altitude sweep of it ≤ 150 ms; its flutter-speed sensitivities
+//! ≤ 50 ms. Also: the full command-line analysis (k-method cross-check, error estimate), the
 //! modal aerodynamics alone, and the transport wing (tapered, swept, with an engine, on its
 //! half fuselage) with generic aerodynamic data.
 //!
@@ -11,8 +12,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use wingmodes::flutter::{self, ModalAero, Options};
+use wingmodes::flutter::{self, Air, ModalAero, Options};
 use wingmodes::model::{Aero, Model};
+use wingmodes::units::UnitSystem;
 use wingmodes::{Analysis, Case, solve};
 
 fn goland() -> Model {
@@ -55,17 +57,45 @@ fn benches(c: &mut Criterion) {
     c.bench_function("f_goland_flutter_8_modes_200_speeds", |b| {
         b.iter(|| flutter::analyze(black_box(&g), &gs).unwrap())
     });
-    c.bench_function("f_goland_flutter_with_k_method", |b| {
+    c.bench_function("f_goland_flutter_full", |b| {
         b.iter(|| flutter::analyze_with(black_box(&g), &gs, &Options::FULL).unwrap())
     });
     c.bench_function("f_goland_modal_aero", |b| {
         b.iter(|| ModalAero::new(black_box(&g), &gs).unwrap())
+    });
+    // Issue 18: a 10-condition altitude sweep (ISA, 0 to 18 km every 2 km): the strip
+    // integrals once, a p-k march and the divergence problem per condition.
+    let airs: Vec<Air> = (0..10)
+        .map(|i| {
+            let h = 2000.0 * i as f64;
+            let (density, _) = wingmodes::atmosphere::isa_in(h, UnitSystem::Si);
+            Air {
+                altitude_m: Some(h),
+                density,
+                speed_of_sound: None,
+            }
+        })
+        .collect();
+    c.bench_function("f_goland_altitude_sweep_10", |b| {
+        b.iter(|| {
+            let m = ModalAero::new(black_box(&g), &gs).unwrap();
+            flutter::analyze_conditions(&m, &airs).unwrap()
+        })
+    });
+    // Issue 18: the flutter speed's sensitivities to every value of the model.
+    let fp = flutter::analyze(&g, &gs).unwrap().flutter.unwrap();
+    c.bench_function("f_goland_sensitivities", |b| {
+        b.iter(|| flutter::sensitivity::flutter_sensitivities(black_box(&g), &gs, &fp).unwrap())
     });
 
     let t = transport();
     let ts = solve(&t, &Analysis::from_model(&t)).unwrap();
     c.bench_function("f_transport_symmetric_flutter", |b| {
         b.iter(|| flutter::analyze(black_box(&t), &ts).unwrap())
+    });
+    let tp = flutter::analyze(&t, &ts).unwrap().flutter.unwrap();
+    c.bench_function("f_transport_sensitivities", |b| {
+        b.iter(|| flutter::sensitivity::flutter_sensitivities(black_box(&t), &ts, &tp).unwrap())
     });
     // What the workbench's key path pays to hand an analysis to the worker: a copy of the
     // model and of the solution.

@@ -752,6 +752,11 @@ impl<'a> Solver<'a> {
         let mut out: Vec<Option<Root>> = keep;
         let open: Vec<usize> = (0..n).filter(|&b| !kept[b]).collect();
         for &b in &open {
+            if !prev[b].converged {
+                // An estimate already: it has no consistent root at its own frequency to be
+                // found there; the quasi-steady roots below give it its next one.
+                continue;
+            }
             let omega = if pred[b].real { 0.0 } else { pred[b].p.im };
             // The roots no kept branch holds, assigned to the branches without one.
             let cands: Vec<Root> = self
