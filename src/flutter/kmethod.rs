@@ -3,7 +3,9 @@
 //!
 //! The harmonic flutter equation with an artificial structural damping `g` on the stiffness,
 //! `(−ω² (M + A(k)) + (1 + ig) K) q = 0`, is, for each reduced frequency `k`, the linear
-//! eigenproblem `(M + A(k)) q = Z K q` with `Z = (1 + ig)/ω²`. Each eigenvalue gives
+//! eigenproblem `(M + A(k)) q = Z K q` with `Z = (1 + ig)/ω²`. With the model's own
+//! structural damping `K` is `K diag(1 + i g_j)` (`docs/method.md` §"Structural damping"),
+//! so that the artificial `g` is what the structure would need beyond its own. Each eigenvalue gives
 //! `ω = 1/√Re Z`, `g = Im Z / Re Z` and the speed `V = ω b_ref / k`. Only the points with
 //! `g = 0` are physical (there the p-k root has σ = 0 and the two methods coincide); `g > 0`
 //! is the damping the structure would need to be neutral, so a branch whose `g` crosses zero
@@ -26,6 +28,10 @@ use crate::model::{AeroField, Field};
 pub const DEFAULT_K_POINTS: usize = 400;
 /// |g| below this is neutral.
 const G_TOL: f64 = 1e-9;
+/// The k range ([`k_range`]): its ends relative to the modes, and its density.
+const K_HIGH: f64 = 20.0;
+const K_LOW: f64 = 0.01;
+const POINTS_PER_DECADE: f64 = 80.0;
 
 /// One k-method branch over the k grid; `None` where the eigenvalue has `Re Z ≤ 0` (no real
 /// frequency).
@@ -70,13 +76,17 @@ impl<'a> KSystem<'a> {
     fn roots(&self, k: f64) -> Result<Vec<KRoot>, FlutterError> {
         let n = self.modal.n();
         let a = self.modal.matrix(k).to_complex();
+        // With structural damping the stiffness is K diag(1 + i g): row i of the scaled
+        // problem is divided by (1 + i g_i), so that g = 0 of the eigenvalue is the neutral
+        // point of the damped structure.
         let g = CMatrix::from_fn(n, n, |i, j| {
             let m = if i == j {
                 C64::new(1.0, 0.0)
             } else {
                 C64::new(0.0, 0.0)
             };
-            (m + a[(i, j)]) * (self.s[i] * self.s[j])
+            let damped = C64::new(1.0, self.modal.structural_damping[i]);
+            (m + a[(i, j)]) * (self.s[i] * self.s[j]) / damped
         });
         let z = eigenvalues_complex(g.clone(), "k-method eigenproblem")?;
         z.into_iter()
@@ -103,11 +113,40 @@ fn point(z: C64, k: f64, b_ref: f64) -> Option<(f64, f64, f64)> {
     }
 }
 
-/// Run the k-method on `k_points` reduced frequencies covering speeds up to `speed_max`.
+/// Run the k-method on at least `k_points` reduced frequencies spanning the range given by the
+/// modes ([`k_range`]) and report its lowest crossing at or below `speed_max`.
 pub fn k_method(
     modal: &ModalAero,
     speed_max: f64,
     k_points: usize,
+) -> Result<KMethod, FlutterError> {
+    k_method_around(modal, speed_max, k_points, None)
+}
+
+/// The reduced frequencies searched: from `K_HIGH · ω_max/ω_min` (where every branch is at a
+/// small fraction of the speed `ω_min b_ref` the modes set) down to `K_LOW · ω_min/ω_max` (a
+/// speed a hundred times `ω_max b_ref`), widened to a factor 4 either side of `anchor` (the
+/// p-k flutter point's k) when it lies outside. Nothing depends on the highest speed of the
+/// sweep.
+pub fn k_range(modal: &ModalAero, anchor: Option<f64>) -> (f64, f64) {
+    let w_lo = modal.omega.iter().cloned().fold(f64::MAX, f64::min);
+    let w_hi = modal.omega.iter().cloned().fold(0.0, f64::max);
+    let ratio = (w_hi / w_lo).max(1.0);
+    let (mut lo, mut hi) = (K_LOW / ratio, K_HIGH * ratio);
+    if let Some(k) = anchor.filter(|k| k.is_finite() && *k > 0.0) {
+        lo = lo.min(0.25 * k);
+        hi = hi.max(4.0 * k);
+    }
+    (lo, hi)
+}
+
+/// [`k_method`] with the range widened around `anchor`, the reduced frequency of the p-k
+/// flutter point if there is one.
+pub fn k_method_around(
+    modal: &ModalAero,
+    speed_max: f64,
+    k_points: usize,
+    anchor: Option<f64>,
 ) -> Result<KMethod, FlutterError> {
     let rigid = modal.rigid_count();
     if rigid > 0 {
@@ -130,11 +169,11 @@ pub fn k_method(
         s: modal.omega.iter().map(|w| 1.0 / w).collect(),
     };
     let b = modal.b_ref;
-    let w_lo = modal.omega.iter().cloned().fold(f64::MAX, f64::min);
-    let w_hi = modal.omega.iter().cloned().fold(0.0, f64::max);
-    let k_lo = 0.5 * w_lo * b / speed_max;
-    let k_hi = 100.0 * w_hi * b / speed_max;
-    let m = k_points.max(2);
+    let (k_lo, k_hi) = k_range(modal, anchor);
+    let decades = (k_hi / k_lo).log10();
+    let m = k_points
+        .max((POINTS_PER_DECADE * decades).ceil() as usize)
+        .max(2);
     let ks: Vec<f64> = (0..m)
         .map(|i| k_hi * (k_lo / k_hi).powf(i as f64 / (m - 1) as f64))
         .collect();

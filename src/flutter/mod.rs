@@ -24,9 +24,11 @@
 //! [`Options::FULL`] add the k-method cross-check. [`ModalAero`], [`p_k`],
 //! [`kmethod::k_method`] and [`divergence::divergence`] are the steps, callable on their own.
 
+pub mod conditions;
 pub mod divergence;
 pub mod kmethod;
 pub mod pk;
+pub mod sensitivity;
 pub mod strips;
 pub mod theodorsen;
 pub mod track;
@@ -38,10 +40,13 @@ use crate::error::{FieldError, SolveError};
 use crate::model::{Case, Coupling, Model};
 use crate::solver::Solution;
 
+pub use conditions::{Air, ConditionResult, air_of, analyze_conditions};
 pub use divergence::{Divergence, divergence};
 pub use kmethod::{KBranch, KMethod, k_method};
-pub use pk::{Branch, FlutterPoint, PkResult, PkStats, p_k};
-pub use strips::ModalAero;
+pub use pk::{
+    Branch, FlutterPoint, Instability, InstabilityKind, PkResult, PkStats, PkWarning, p_k,
+};
+pub use strips::{ModalAero, ModeKind};
 pub use theodorsen::theodorsen;
 
 /// The name of the method that gives the branches and the flutter point, as reported.
@@ -79,7 +84,71 @@ pub enum FlutterError {
     /// A computed quantity came out non-finite (never passed on to callers).
     #[error("{what} is not a finite number")]
     NonFinite { what: &'static str },
+    /// The p-k march could not advance (its step shrank without end).
+    #[error("the p-k march could not advance beyond the speed {speed}")]
+    March { speed: f64 },
 }
+
+/// Something about a flutter analysis its reader must know (the command line prints each as
+/// a `warning:` line and lists it in the JSON's `warnings`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum FlutterWarning {
+    /// From the p-k solution itself.
+    Pk(PkWarning),
+    /// The p-k method and the k-method, which solve for the same neutral point, disagree
+    /// (by more than 1e-6 relative in speed, or one finds flutter and the other none).
+    MethodsDisagree {
+        p_k: Option<f64>,
+        k_method: Option<f64>,
+    },
+    /// The divergence of the p-k march and the static problem's disagree.
+    DivergenceDisagrees {
+        p_k: Option<f64>,
+        static_problem: f64,
+    },
+    /// The flutter point lies where the Prandtl–Glauert correction degrades (its Mach number
+    /// normal to the elastic axis above [`MACH_WARNING`]).
+    HighMach { speed: f64, normal_mach: f64 },
+}
+
+/// The normal Mach number of a flutter point above which the compressibility correction is
+/// warned about (`docs/method.md` §"Compressibility").
+pub const MACH_WARNING: f64 = 0.7;
+
+impl std::fmt::Display for FlutterWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let speed = |v: &Option<f64>| match v {
+            Some(v) => crate::report::sig(*v, 7),
+            None => "none".to_string(),
+        };
+        match self {
+            FlutterWarning::Pk(w) => write!(f, "{w}"),
+            FlutterWarning::MethodsDisagree { p_k, k_method } => write!(
+                f,
+                "the p-k and k-method flutter speeds disagree: {} and {}",
+                speed(p_k),
+                speed(k_method)
+            ),
+            FlutterWarning::DivergenceDisagrees {
+                p_k,
+                static_problem,
+            } => write!(
+                f,
+                "the divergence speeds of the p-k march and of the static problem disagree: {} and {}",
+                speed(p_k),
+                crate::report::sig(*static_problem, 7)
+            ),
+            FlutterWarning::HighMach { speed, normal_mach } => write!(
+                f,
+                "the flutter point at {} is at Mach {normal_mach:.3} normal to the elastic axis, above {MACH_WARNING}: the Prandtl-Glauert correction of strip theory degrades there",
+                crate::report::sig(*speed, 7)
+            ),
+        }
+    }
+}
+
+/// Relative difference above which two solutions of one neutral point disagree.
+pub const AGREEMENT: f64 = 1e-6;
 
 /// The k-method's cross-check of the flutter point (cantilever case).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -124,6 +193,17 @@ pub struct FlutterAnalysis {
     pub k_method: Option<KCheck>,
     /// Work counters and tracking diagnostics of the p-k sweep.
     pub stats: PkStats,
+    /// Every instability at or below `speed_max`, by speed: flutter, divergence and the
+    /// static instabilities of a free airplane (the first flutter one is also `flutter`).
+    pub instabilities: Vec<Instability>,
+    /// The speed of sound of the compressibility correction (`None`: incompressible).
+    pub speed_of_sound: Option<f64>,
+    /// The flight conditions of `aero.conditions` (when asked for with
+    /// [`Options::conditions`]): one result each.
+    pub conditions: Vec<ConditionResult>,
+    /// What the reader must know (printed by the command line on standard error).
+    #[serde(skip)]
+    pub warnings: Vec<FlutterWarning>,
 }
 
 /// What [`analyze_with`] computes beyond the p-k sweep, the flutter point and divergence.
@@ -131,13 +211,63 @@ pub struct FlutterAnalysis {
 pub struct Options {
     /// Cross-check the flutter point by the k-method (only where no rigid-body mode takes
     /// part, the cantilever case). It is a verification, not needed to follow edits, and
-    /// costs more than the p-k sweep itself (Goland: about 16 ms on top of 9 ms).
+    /// costs more than the p-k sweep itself.
     pub k_method: bool,
+    /// Estimate the error of the flutter speed ([`error_estimate`]): two more p-k marches and
+    /// one more structural solve.
+    pub error_estimate: bool,
+    /// Analyse the model's flight conditions (`aero.conditions`): one p-k march each.
+    pub conditions: bool,
 }
 
 impl Options {
-    /// Everything: the p-k sweep and the k-method cross-check (what `wingmodes flutter` runs).
-    pub const FULL: Options = Options { k_method: true };
+    /// Everything: the p-k sweep, the k-method cross-check and the error estimate (what
+    /// `wingmodes flutter` runs).
+    pub const FULL: Options = Options {
+        k_method: true,
+        error_estimate: true,
+        conditions: true,
+    };
+}
+
+/// Terms and modes added for the error estimate.
+const MORE: usize = 4;
+
+/// The estimated relative error of the flutter speed `speed` of `model` on `solution`
+/// (`docs/method.md` §"Flutter error estimate"): twice the sum of its changes with four more
+/// retained modes and with four more Ritz terms in each field, `2 (|ΔV_modes| + |ΔV_terms|)/V`.
+/// `None` when either run has no flutter point below `speed_max` (the flutter point is then not
+/// converged at all).
+pub fn error_estimate(
+    model: &Model,
+    solution: &Solution,
+    speed: f64,
+) -> Result<Option<f64>, FlutterError> {
+    let first_flutter = |m: &Model, s: &Solution| -> Result<Option<f64>, FlutterError> {
+        let modal = ModalAero::new(m, s)?;
+        Ok(p_k(&modal, &[modal.speed_max])?.flutter.map(|f| f.speed))
+    };
+    let mut more_modes = model.clone();
+    if let Some(a) = more_modes.aero.as_mut() {
+        a.modes = Some((a.modes() + MORE).min(*crate::model::FLUTTER_MODES.end()));
+    }
+    let a = solution.analysis();
+    let max = crate::model::MAX_MODES;
+    let more_terms = crate::solver::Analysis {
+        bending_modes: (a.bending_modes + MORE).min(max),
+        torsion_modes: (a.torsion_modes + MORE).min(max),
+        ..*a
+    };
+    let finer = crate::solver::solve(model, &more_terms)?;
+    let (Some(va), Some(vb)) = (
+        first_flutter(&more_modes, solution)?,
+        first_flutter(model, &finer)?,
+    ) else {
+        return Ok(None);
+    };
+    Ok(Some(
+        2.0 * ((va - speed).abs() + (vb - speed).abs()) / speed,
+    ))
 }
 
 /// The flutter analysis of one solved model (`solution` solved from `model`; its case is the
@@ -166,13 +296,76 @@ pub fn analyze_with(
     } else {
         None
     };
+    let mut warnings: Vec<FlutterWarning> = pk
+        .warnings
+        .iter()
+        .cloned()
+        .map(FlutterWarning::Pk)
+        .collect();
     let k_method = if cantilever && options.k_method {
-        let km = k_method(&modal, modal.speed_max, kmethod::DEFAULT_K_POINTS)?;
+        // A compressible analysis is cross-checked at the p-k flutter point's Mach number.
+        let frozen = match pk.flutter {
+            Some(f) if modal.speed_of_sound.is_some() => modal.frozen_at(f.speed),
+            _ => modal.clone(),
+        };
+        let km = kmethod::k_method_around(
+            &frozen,
+            modal.speed_max,
+            kmethod::DEFAULT_K_POINTS,
+            pk.flutter.map(|f| f.reduced_frequency),
+        )?;
+        let (a, b) = (pk.flutter.map(|f| f.speed), km.flutter.map(|f| f.speed));
+        let agree = match (a, b) {
+            (Some(a), Some(b)) => ((a - b) / a).abs() <= AGREEMENT,
+            (None, None) => true,
+            _ => false,
+        };
+        // A p-k flutter point unstable from rest is no neutral point the k-method can see.
+        if !agree && !pk.flutter.is_some_and(|f| f.unstable_from_rest) {
+            warnings.push(FlutterWarning::MethodsDisagree {
+                p_k: a,
+                k_method: b,
+            });
+        }
         Some(KCheck {
             flutter: km.flutter,
         })
     } else {
         None
+    };
+    if let Some(d) = &divergence {
+        let marched = pk
+            .instabilities
+            .iter()
+            .find(|i| i.kind == InstabilityKind::Divergence)
+            .map(|i| i.speed);
+        if marched.is_none_or(|v| ((v - d.speed) / d.speed).abs() > AGREEMENT) {
+            warnings.push(FlutterWarning::DivergenceDisagrees {
+                p_k: marched,
+                static_problem: d.speed,
+            });
+        }
+    }
+    if let Some(f) = pk.flutter
+        && let Some(m) = modal.normal_mach(f.speed)
+        && m > MACH_WARNING
+    {
+        warnings.push(FlutterWarning::HighMach {
+            speed: f.speed,
+            normal_mach: m,
+        });
+    }
+    let mut flutter = pk.flutter;
+    if options.error_estimate
+        && let Some(f) = flutter.as_mut()
+        && !f.unstable_from_rest
+    {
+        f.error_estimate = error_estimate(model, solution, f.speed)?;
+    }
+    let conditions = if options.conditions {
+        analyze_conditions(&modal, &air_of(model))?
+    } else {
+        Vec::new()
     };
     let analysis = solution.analysis();
     Ok(FlutterAnalysis {
@@ -181,7 +374,7 @@ pub fn analyze_with(
         case: analysis.case,
         method: METHOD,
         density: modal.density,
-        flutter: pk.flutter,
+        flutter,
         divergence,
         speeds: pk.speeds,
         branches: pk.branches,
@@ -192,5 +385,9 @@ pub fn analyze_with(
         reference_semichord: modal.b_ref,
         k_method,
         stats: pk.stats,
+        instabilities: pk.instabilities,
+        speed_of_sound: modal.speed_of_sound,
+        conditions,
+        warnings,
     })
 }

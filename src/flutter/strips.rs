@@ -78,10 +78,12 @@
 //! evaluation independent of the strip count at ~1e-12 relative accuracy.
 
 use nalgebra::{Complex, DMatrix, DVector};
+use serde::Serialize;
 
 use super::FlutterError;
+use crate::assembly::{Layout, root_functionals};
 use crate::basis::Jet;
-use crate::model::{Case, Model};
+use crate::model::{Case, Model, Side, StationTable};
 use crate::quadrature::Rule;
 use crate::solver::Solution;
 
@@ -113,9 +115,15 @@ pub struct ModeSamples {
 /// `y = a0 + ā0 ξ + Σ a_n y_n`, `φ = b0 + Σ b_m φ_m` and its ξ-derivatives (divide by the
 /// semispan L for x-derivatives).
 pub fn sample_modes(solution: &Solution, modes: &[usize], xi: &[f64]) -> ModeSamples {
+    let vectors: Vec<&DVector<f64>> = modes.iter().map(|&m| &solution.modes()[m].q).collect();
+    sample_vectors(solution, &vectors, xi)
+}
+
+/// [`sample_modes`] for any vectors of the solution's generalized coordinates.
+pub fn sample_vectors(solution: &Solution, vectors: &[&DVector<f64>], xi: &[f64]) -> ModeSamples {
     let layout = solution.layout();
     let (nd, nt) = (layout.n_deflection(), layout.n_twist());
-    let (np, nm) = (xi.len(), modes.len());
+    let (np, nm) = (xi.len(), vectors.len());
     let mut s = ModeSamples {
         xi: xi.to_vec(),
         y: DMatrix::zeros(np, nm),
@@ -128,8 +136,7 @@ pub fn sample_modes(solution: &Solution, modes: &[usize], xi: &[f64]) -> ModeSam
     for (p, &x) in xi.iter().enumerate() {
         solution.basis().deflection_row(x, &mut yr);
         solution.basis().twist_row(x, &mut pr);
-        for (j, &m) in modes.iter().enumerate() {
-            let q = &solution.modes()[m].q;
+        for (j, q) in vectors.iter().enumerate() {
             let (mut y, mut dy, mut f, mut df) = (0.0, 0.0, 0.0, 0.0);
             for (r, jet) in yr.iter().enumerate() {
                 y += jet.v * q[r];
@@ -148,6 +155,111 @@ pub fn sample_modes(solution: &Solution, modes: &[usize], xi: &[f64]) -> ModeSam
     s
 }
 
+/// What a retained mode is, as its branch is named: an elastic mode by the motion that
+/// dominates its strain energy, a rigid-body mode by the motion of the airplane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModeKind {
+    Bending,
+    Torsion,
+    /// Vertical translation of the free airplane (symmetric case).
+    Heave,
+    /// Pitch of the free airplane about its mass centre (symmetric case).
+    Pitch,
+    /// Roll of the free airplane (antisymmetric case).
+    Roll,
+    /// A rigid-body motion of another kind (the one a suspension spring leaves free).
+    Rigid,
+}
+
+impl ModeKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModeKind::Bending => "bending",
+            ModeKind::Torsion => "torsion",
+            ModeKind::Heave => "heave",
+            ModeKind::Pitch => "pitch",
+            ModeKind::Roll => "roll",
+            ModeKind::Rigid => "rigid",
+        }
+    }
+
+    /// The short name of the tables: `B`, `T` for elastic modes, the word for rigid ones.
+    pub fn short(self) -> &'static str {
+        match self {
+            ModeKind::Bending => "B",
+            ModeKind::Torsion => "T",
+            k => k.as_str(),
+        }
+    }
+
+    pub fn is_rigid(self) -> bool {
+        !matches!(self, ModeKind::Bending | ModeKind::Torsion)
+    }
+}
+
+impl std::fmt::Display for ModeKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// The retained modes of a solution: every rigid-body mode, then the lowest `elastic` elastic
+/// ones. In the symmetric case the two rigid-body modes are taken as pure heave (no pitch at
+/// the root) and its mass-orthogonal complement, pitch: the same subspace as the solver's pair
+/// (so the same flutter problem), with branches that are named by what they are.
+fn retained(
+    model: &Model,
+    solution: &Solution,
+    elastic: usize,
+) -> (Vec<usize>, Vec<DVector<f64>>, Vec<ModeKind>) {
+    let all = solution.modes();
+    let rigid: Vec<usize> = (0..all.len()).filter(|&i| all[i].rigid).collect();
+    let mut modes = rigid.clone();
+    modes.extend((0..all.len()).filter(|&i| !all[i].rigid).take(elastic));
+    let mut vectors: Vec<DVector<f64>> = modes.iter().map(|&i| all[i].q.clone()).collect();
+    let mut kinds: Vec<ModeKind> = modes
+        .iter()
+        .map(|&i| match (all[i].rigid, all[i].content()) {
+            (true, _) => ModeKind::Rigid,
+            (false, "bending") => ModeKind::Bending,
+            _ => ModeKind::Torsion,
+        })
+        .collect();
+    let [_, theta, _] = root_functionals(model, solution.layout());
+    let at =
+        |f: &Vec<(usize, f64)>, q: &DVector<f64>| f.iter().map(|&(i, v)| v * q[i]).sum::<f64>();
+    match (
+        solution.analysis().case,
+        rigid.len(),
+        solution.spring_used(),
+    ) {
+        (Case::Symmetric, 2, false) => {
+            let (q1, q2) = (&all[rigid[0]].q, &all[rigid[1]].q);
+            let (t1, t2) = (at(&theta, q1), at(&theta, q2));
+            let n = t1.hypot(t2);
+            if n > 0.0 {
+                // Coefficients (t2, −t1) make θ = 0; (t1, t2) is orthogonal to them, and the
+                // modes are mass-orthonormal, so both combinations are too.
+                let heave = (q1 * t2 - q2 * t1) / n;
+                let heave = if heave[Layout::A0] < 0.0 {
+                    -heave
+                } else {
+                    heave
+                };
+                let pitch = (q1 * t1 + q2 * t2) / n;
+                vectors[0] = heave;
+                vectors[1] = pitch;
+                kinds[0] = ModeKind::Heave;
+                kinds[1] = ModeKind::Pitch;
+            }
+        }
+        (Case::Antisymmetric, 1, _) => kinds[0] = ModeKind::Roll,
+        _ => {}
+    }
+    (modes, vectors, kinds)
+}
+
 /// Circulatory terms of the strips that share one value of C.
 #[derive(Debug, Clone)]
 struct Group {
@@ -157,6 +269,26 @@ struct Group {
     r1: DMatrix<f64>,
     /// Coefficient of `C / k²`.
     r2: DMatrix<f64>,
+}
+
+/// One strip of the integration: its section, its weight, where it lies, and the retained
+/// modes' deflection, slope and twist there.
+#[derive(Debug, Clone)]
+pub(crate) struct Strip {
+    /// Semichord and Theodorsen's `a`.
+    pub(crate) b: f64,
+    pub(crate) a: f64,
+    /// Quadrature weight times the semispan (length).
+    pub(crate) w: f64,
+    /// The station interval (rows `interval`, `interval + 1`) and the position in it, 0..1
+    /// (the hat functions of its two stations are `1 − t` and `t`).
+    pub(crate) interval: usize,
+    pub(crate) t: f64,
+    pub(crate) xi: f64,
+    /// `y`, `dy/dx` and `φ` of each retained mode.
+    pub(crate) y: DVector<f64>,
+    pub(crate) yp: DVector<f64>,
+    pub(crate) f: DVector<f64>,
 }
 
 /// Real and imaginary parts of `A(k)` (density included).
@@ -182,6 +314,12 @@ pub struct ModalAero {
     /// Indices into `Solution::modes` of the retained modes, ascending (rigid first); the
     /// flutter branches start from them in this order.
     pub modes: Vec<usize>,
+    /// The retained modes' shapes in the solution's generalized coordinates, mass-normalized
+    /// and mass-orthogonal (the solver's, except that the symmetric case's two rigid-body
+    /// modes are re-based into heave and pitch).
+    pub vectors: Vec<DVector<f64>>,
+    /// What each retained mode is (its branch's name).
+    pub kinds: Vec<ModeKind>,
     /// Their mode numbers (`Mode::n`, 1-based).
     pub mode_numbers: Vec<usize>,
     /// Their wind-off circular frequencies, rad/s (0 for rigid-body modes).
@@ -196,9 +334,20 @@ pub struct ModalAero {
     pub speed_points: usize,
     /// Λ, radians.
     pub sweep: f64,
+    /// The structural damping `g` of each retained mode (0 for the rigid-body ones): the
+    /// stiffness is `K_jj (1 + i g_j)` on an oscillating root.
+    pub structural_damping: Vec<f64>,
+    /// The speed of sound, where the circulatory terms take the Prandtl–Glauert factor of
+    /// each speed's Mach number (`None`: incompressible).
+    pub speed_of_sound: Option<f64>,
     n0: DMatrix<f64>,
     n1: DMatrix<f64>,
     groups: Vec<Group>,
+    /// The strips, for the sensitivities.
+    pub(crate) strips: std::sync::Arc<Vec<Strip>>,
+    /// `V cosΛ / ω` and `V sinΛ / ω` per `1/k`: `b_ref cosΛ`, `b_ref sinΛ`.
+    pub(crate) nu_c: f64,
+    pub(crate) tau_c: f64,
     /// Exact sums of the circulatory terms over all strips (for C = 1, the k → 0 limit).
     r1_total: DMatrix<f64>,
     r2_total: DMatrix<f64>,
@@ -209,44 +358,14 @@ fn outer(m: &mut DMatrix<f64>, alpha: f64, x: &DVector<f64>, y: &DVector<f64>) {
     m.ger(alpha, x, y, 1.0);
 }
 
-fn lerp(a: f64, b: f64, t: f64) -> f64 {
-    a * (1.0 - t) + b * t
-}
-
-/// Chord and elastic-axis position of a section.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Section {
-    chord: f64,
-    ea: f64,
-}
-
-/// The section data of every station (present on all of them in a valid model with an `aero`
-/// block).
-fn sections(model: &Model) -> Result<Vec<Section>, FlutterError> {
-    model
-        .stations
-        .iter()
-        .map(|s| match (s.chord, s.ea) {
-            (Some(chord), Some(ea)) => Ok(Section { chord, ea }),
-            _ => Err(FlutterError::NoAero),
-        })
-        .collect()
-}
-
-/// The section data interpolated at ξ (inboard value at a step).
-fn section_at(model: &Model, st: &[Section], xi: f64) -> Section {
-    let xs: Vec<f64> = model.stations.iter().map(|s| s.x).collect();
-    for k in 0..xs.len().saturating_sub(1) {
-        let (a, b) = (xs[k], xs[k + 1]);
-        if b > a && xi >= a && xi <= b {
-            let t = (xi - a) / (b - a);
-            return Section {
-                chord: lerp(st[k].chord, st[k + 1].chord, t),
-                ea: lerp(st[k].ea, st[k + 1].ea, t),
-            };
-        }
+/// The chord and elastic-axis position at ξ inside station interval `k`, from the station
+/// table's one interpolation (the structural assembly's): `NoAero` where a row lacks them.
+fn section(table: &StationTable, k: usize, xi: f64) -> Result<(f64, f64), FlutterError> {
+    let s = table.in_interval(k, xi);
+    match (s.chord, s.ea) {
+        (Some(c), Some(e)) => Ok((c, e)),
+        _ => Err(FlutterError::NoAero),
     }
-    st[st.len() - 1]
 }
 
 impl ModalAero {
@@ -264,20 +383,22 @@ impl ModalAero {
         solution: &Solution,
         max_exact_groups: usize,
     ) -> Result<ModalAero, FlutterError> {
-        let aero = model.aero.ok_or(FlutterError::NoAero)?;
+        let aero = model.aero.as_ref().ok_or(FlutterError::NoAero)?;
         model.validate()?;
-        let sections = sections(model)?;
-        let all = solution.modes();
+        let table = model.table();
         // The rigid-body modes always take part; then the lowest elastic ones, as many as
         // asked for and the analysis has.
-        let mut modes: Vec<usize> = (0..all.len()).filter(|&i| all[i].rigid).collect();
-        modes.extend((0..all.len()).filter(|&i| !all[i].rigid).take(aero.modes()));
+        let (modes, vectors, kinds) = retained(model, solution, aero.modes());
         let n = modes.len();
 
         let l = model.semispan;
         let sweep = model.sweep();
         let (sin, cos) = sweep.sin_cos();
-        let b_ref = 0.5 * section_at(model, &sections, REFERENCE_STATION).chord;
+        let b_ref = 0.5
+            * table
+                .at(REFERENCE_STATION, Side::Inboard)
+                .chord
+                .ok_or(FlutterError::NoAero)?;
         // V_n/ω = νc/k and V_s/ω = τc/k.
         let nu_c = b_ref * cos;
         let tau_c = b_ref * sin;
@@ -285,31 +406,41 @@ impl ModalAero {
 
         let xs: Vec<f64> = model.stations.iter().map(|s| s.x).collect();
         let rule = Rule::new(&xs, solution.basis().max_wavenumber());
-        let samples = sample_modes(solution, &modes, rule.points());
+        // g of each retained mode: the elastic ones in order, none on a rigid-body mode.
+        let structural_damping: Vec<f64> = kinds
+            .iter()
+            .scan(0usize, |elastic, k| {
+                Some(if k.is_rigid() {
+                    0.0
+                } else {
+                    *elastic += 1;
+                    aero.damping_of_mode(*elastic - 1)
+                })
+            })
+            .collect();
+        let refs: Vec<&DVector<f64>> = vectors.iter().collect();
+        let samples = sample_vectors(solution, &refs, rule.points());
 
         let mut n0 = DMatrix::zeros(n, n);
         let mut n1 = DMatrix::zeros(n, n);
         let mut r1_total = DMatrix::zeros(n, n);
         let mut r2_total = DMatrix::zeros(n, n);
 
-        // Per strip: semichord, a, weight and the mode vectors, kept for the grouping pass.
-        struct Strip {
-            b: f64,
-            a: f64,
-            w: f64,
-            y: DVector<f64>,
-            yp: DVector<f64>,
-            f: DVector<f64>,
-        }
+        // Per strip: semichord, a, weight and the mode vectors, kept for the grouping pass
+        // (and for the sensitivities).
         let mut strips = Vec::with_capacity(rule.len());
-        for (p, &(k, t)) in rule.intervals().iter().enumerate() {
-            let (s0, s1) = (&sections[k], &sections[k + 1]);
-            let b = 0.5 * lerp(s0.chord, s1.chord, t);
-            let a = 2.0 * lerp(s0.ea, s1.ea, t) - 1.0;
+        for (p, &(k, xi)) in rule.intervals().iter().enumerate() {
+            let (chord, ea) = section(&table, k, xi)?;
+            let b = 0.5 * chord;
+            let a = 2.0 * ea - 1.0;
+            let (x0, x1) = (model.stations[k].x, model.stations[k + 1].x);
             strips.push(Strip {
                 b,
                 a,
                 w: rule.weights()[p] * l,
+                interval: k,
+                t: ((xi - x0) / (x1 - x0)).clamp(0.0, 1.0),
+                xi,
                 y: samples.y.row(p).transpose(),
                 yp: samples.dy.row(p).transpose() / l,
                 f: samples.phi.row(p).transpose(),
@@ -402,15 +533,22 @@ impl ModalAero {
             omega: modes.iter().map(|&i| sm[i].omega).collect(),
             rigid: modes.iter().map(|&i| sm[i].rigid).collect(),
             modes,
+            vectors,
+            kinds,
             b_ref,
             density: aero.density,
             lift_slope: a0,
             speed_max: aero.speed_max,
             speed_points: aero.speed_points(),
             sweep,
+            structural_damping,
+            speed_of_sound: aero.speed_of_sound,
             n0,
             n1,
             groups,
+            strips: std::sync::Arc::new(strips),
+            nu_c,
+            tau_c,
             r1_total,
             r2_total,
         })
@@ -431,6 +569,31 @@ impl ModalAero {
 
     pub fn rigid_count(&self) -> usize {
         self.rigid.iter().filter(|&&r| r).count()
+    }
+
+    /// The modes of the wing in still air (`V → 0⁺`: the apparent mass of the air on the
+    /// structure, `K x = ω² (I + ρN₀) x`), as (ω, x) with x mass-normalized on `I + ρN₀`;
+    /// `None` in vacuum (they are the wind-off modes) or if the apparent mass is not positive
+    /// definite.
+    pub fn still_air_modes(&self) -> Option<Vec<(f64, DVector<f64>)>> {
+        if self.density == 0.0 {
+            return None;
+        }
+        let n = self.n();
+        let m = DMatrix::identity(n, n) + &self.n0 * self.density;
+        let l = m.cholesky()?.l();
+        let linv = l.try_inverse()?;
+        let a = &linv * self.stiffness() * linv.transpose();
+        let eig = ((&a + a.transpose()) * 0.5).symmetric_eigen();
+        let lt = linv.transpose();
+        Some(
+            (0..n)
+                .map(|i| {
+                    let x = &lt * eig.eigenvectors.column(i);
+                    (eig.eigenvalues[i].max(0.0).sqrt(), x)
+                })
+                .collect(),
+        )
     }
 
     /// Generalized stiffness `K = diag(ω_i²)` (exactly zero for rigid-body modes).
@@ -503,9 +666,11 @@ impl ModalAero {
             return;
         }
         let (ds, es) = (d.as_mut_slice(), e.as_mut_slice());
+        // The circulatory lift's compressibility factor at this speed (1 if incompressible).
+        let pg = self.circulatory_scale(v);
         if omega <= 0.0 {
             // D = −ρW(N₁ + R₁), E = K − ρW² R₂.
-            let (sd, se) = (-rho * w, -rho * w * w);
+            let (sd, se) = (-rho * w, -rho * w * w * pg);
             let terms = self.n1.as_slice().iter().zip(self.r1_total.as_slice());
             for (((dd, ee), (n1, r1)), r2) in ds
                 .iter_mut()
@@ -513,7 +678,7 @@ impl ModalAero {
                 .zip(terms)
                 .zip(self.r2_total.as_slice())
             {
-                *dd = sd * (n1 + r1);
+                *dd = sd * (n1 + pg * r1);
                 *ee += se * r2;
             }
             return;
@@ -532,7 +697,7 @@ impl ModalAero {
             *ee += se * n0;
         }
         for g in &self.groups {
-            let c = theodorsen(k * g.ratio);
+            let c = theodorsen(k * g.ratio) * pg;
             let (d1, d2) = (-rho * w * c.re, -rho * (w / k) * c.im);
             let (e2, e1) = (-rho * w * w * c.re, rho * omega * w * c.im);
             for (((dd, ee), r1), r2) in ds
@@ -545,6 +710,49 @@ impl ModalAero {
                 *ee += e2 * r2 + e1 * r1;
             }
         }
+    }
+
+    /// The Mach number of speed `v` normal to the elastic axis, `V |cosΛ| / a` (`None`:
+    /// incompressible).
+    pub fn normal_mach(&self, v: f64) -> Option<f64> {
+        self.speed_of_sound.map(|a| v * self.sweep.cos().abs() / a)
+    }
+
+    /// The free-stream Mach number `V / a` (`None`: incompressible).
+    pub fn mach(&self, v: f64) -> Option<f64> {
+        self.speed_of_sound.map(|a| v / a)
+    }
+
+    /// The Prandtl–Glauert factor of the circulatory terms at speed `v`,
+    /// `1/√(1 − M_n²)` with `M_n` the Mach number normal to the elastic axis
+    /// (`docs/method.md` §"Compressibility"); 1 when incompressible. Validation keeps `M_n`
+    /// at or below [`crate::model::MACH_LIMIT`] up to `speed_max`; beyond it (a speed asked
+    /// for directly) the factor is held at the limit's.
+    pub fn circulatory_scale(&self, v: f64) -> f64 {
+        match self.normal_mach(v) {
+            Some(m) => {
+                let m = m.min(crate::model::MACH_LIMIT);
+                1.0 / (1.0 - m * m).sqrt()
+            }
+            None => 1.0,
+        }
+    }
+
+    /// The incompressible system whose lift slope is this one's at speed `v`: the circulatory
+    /// terms scaled by [`Self::circulatory_scale`]`(v)` once, for every speed (the k-method
+    /// cross-check of a compressible analysis, at the p-k flutter point's Mach number).
+    pub fn frozen_at(&self, v: f64) -> ModalAero {
+        let s = self.circulatory_scale(v);
+        let mut m = self.clone();
+        for g in &mut m.groups {
+            g.r1 *= s;
+            g.r2 *= s;
+        }
+        m.r1_total *= s;
+        m.r2_total *= s;
+        m.lift_slope *= s;
+        m.speed_of_sound = None;
+        m
     }
 
     /// The static aerodynamic stiffness per unit dynamic pressure, `A₀` with
@@ -605,6 +813,9 @@ mod tests {
             speed_points: None,
             lift_slope: None,
             modes: None,
+            structural_damping: None,
+            speed_of_sound: None,
+            conditions: Vec::new(),
         });
         let s = solve(&model, &Analysis::from_model(&model)).unwrap();
         (model, s)

@@ -13,10 +13,10 @@ use wingmodes::reference::{self, Options, fem::Order};
 use wingmodes::{Analysis, Case, Coupling, Model, Solution, solve};
 
 /// A small linear congruential generator: the same wings on every run.
-struct Rng(u64);
+pub(crate) struct Rng(pub(crate) u64);
 
 impl Rng {
-    fn next(&mut self) -> f64 {
+    pub(crate) fn next(&mut self) -> f64 {
         self.0 = self
             .0
             .wrapping_mul(6364136223846793005)
@@ -25,12 +25,12 @@ impl Rng {
     }
 
     /// Uniform in `[a, b)`.
-    fn uniform(&mut self, a: f64, b: f64) -> f64 {
+    pub(crate) fn uniform(&mut self, a: f64, b: f64) -> f64 {
         a + (b - a) * self.next()
     }
 
     /// Log-uniform in `[a, b)`.
-    fn log(&mut self, a: f64, b: f64) -> f64 {
+    pub(crate) fn log(&mut self, a: f64, b: f64) -> f64 {
         (a.ln() + (b.ln() - a.ln()) * self.next()).exp()
     }
 

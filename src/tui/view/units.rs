@@ -3,35 +3,13 @@
 //! Goland wing writes it). Any other label (`nondimensional`, none) shows no units: the
 //! inputs are only required to be consistent, so a unit would be a guess.
 
-use crate::model::{Field, FuselageField, PointMassField, StationField, SuspensionField};
+use crate::model::{
+    AeroField, ConditionField, Field, FuselageField, PointMassField, StationField, SuspensionField,
+};
 
-/// A consistent system of units.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum System {
-    /// Inch, pound (force), second: mass in lb·s²/in.
-    InLbS,
-    /// Foot, slug, second: force in lb.
-    FtSlugS,
-    /// Metre, kilogram, second: force in N.
-    Si,
-}
+pub use crate::units::UnitSystem as System;
 
 impl System {
-    /// The system a `units` label names, if it is one of the known ones.
-    pub fn of(label: &str) -> Option<System> {
-        let l = label.trim().to_ascii_lowercase();
-        let first = l
-            .split(|c: char| c.is_whitespace() || c == '(' || c == ',')
-            .next()
-            .unwrap_or("");
-        match first {
-            "in-lb-s" | "in-lbf-s" => Some(System::InLbS),
-            "ft-slug-s" | "ft-lb-s" | "ft-lbf-s" => Some(System::FtSlugS),
-            "si" | "n-m-kg" | "m-kg-s" | "n-m-kg-s" | "m-n-kg" => Some(System::Si),
-            _ => None,
-        }
-    }
-
     /// (length, force, mass, mass per length, mass·length, mass·length², force·length²,
     /// force per length)
     fn names(self) -> [&'static str; 8] {
@@ -89,6 +67,14 @@ impl System {
             Field::PointMass(_, PointMassField::Mass) => Some(n[2]),
             Field::PointMass(_, PointMassField::Me) => Some(n[4]),
             Field::PointMass(_, PointMassField::Im) => Some(n[5]),
+            Field::Aero(AeroField::Density)
+            | Field::Aero(AeroField::Condition(_, ConditionField::Density)) => Some(self.density()),
+            Field::Aero(AeroField::SpeedMax)
+            | Field::Aero(AeroField::SpeedOfSound)
+            | Field::Aero(AeroField::Condition(_, ConditionField::SpeedOfSound)) => {
+                Some(self.speed())
+            }
+            Field::Aero(AeroField::Condition(_, ConditionField::Altitude)) => Some("m"),
             _ => None,
         }
     }
@@ -97,7 +83,10 @@ impl System {
 /// A unit as ASCII (`lb.s2/in2`) for `--ascii`, or as it is.
 pub fn spelled(unit: &str, ascii: bool) -> String {
     if ascii {
-        unit.replace('·', ".").replace('²', "2")
+        unit.replace('·', ".")
+            .replace('²', "2")
+            .replace('³', "3")
+            .replace('⁴', "4")
     } else {
         unit.to_string()
     }
