@@ -1,6 +1,6 @@
-//! Structural damping, compressibility and flight conditions (`docs/reference-cases.md`
-//! §"Flutter checks"): damping raises the flutter speed monotonically, to where the undamped
-//! V-g curve reaches it; a density list reproduces single runs exactly; the standard
+//! Structural damping, compressibility and flight conditions
+//! (`docs/reference-cases.md` §"Flutter checks"): damping raises the flutter speed
+//! monotonically, to where the undamped V-g curve reaches it; a density list reproduces single runs exactly; the standard
 //! atmosphere's published densities; a compressible flutter speed is its own fixed point; the
 //! new keys are validated with located one-line errors and saved as one changed line.
 
