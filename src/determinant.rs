@@ -17,9 +17,10 @@
 use nalgebra::SymmetricTridiagonal;
 
 use crate::eigen::Pencil;
-use crate::error::{NotBracketed, ParseNameError};
+use crate::error::ParseNameError;
 pub use crate::linalg::{SignedLog, lu_determinant, lu_determinant_in_place};
 use crate::roots;
+use crate::roots::RootError;
 
 /// Halvings at most of the sweep's first point while elastic roots lie below it (every root
 /// is positive, and 1100 halvings reach below the smallest positive double).
@@ -524,7 +525,7 @@ fn isolate(
 
 /// Brent's method ([`roots::brent`]) on a sign change of a determinant in (a, b). Values are
 /// scaled by the magnitude at `a` so that nothing overflows however many decades D spans.
-pub fn brent(f: &dyn Fn(f64) -> SignedLog, a: f64, b: f64) -> Result<f64, NotBracketed> {
+pub fn brent(f: &dyn Fn(f64) -> SignedLog, a: f64, b: f64) -> Result<f64, RootError> {
     let reference = f(a).log10;
     roots::brent(
         |x| {

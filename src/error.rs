@@ -534,14 +534,6 @@ pub enum NoExact {
     NoElasticMode,
 }
 
-/// A function passed to a root finder without a sign change between the ends.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
-#[error("no sign change between {a} and {b}: the root is not bracketed")]
-pub struct NotBracketed {
-    pub a: f64,
-    pub b: f64,
-}
-
 /// Shape functions that break the basis contract (`docs/method.md` §"Ritz expansion").
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 pub enum BasisError {

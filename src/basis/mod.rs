@@ -57,14 +57,23 @@ pub struct CantileverBending {
 /// `g(β) = cos β + 1/cosh β` (`docs/method.md` §"Ritz expansion"), from the tabulated β_1 or
 /// the asymptote (2n − 1)π/2, which is within e^{−β} of the root.
 pub fn cantilever_beta(n: usize) -> f64 {
-    let start = if n <= 1 {
+    // Newton converges in a few steps for every n (see the test to n = 400); should it
+    // ever not, the start is within e^{-β} of the root.
+    cantilever_beta_newton(n).unwrap_or_else(|_| cantilever_beta_start(n))
+}
+
+fn cantilever_beta_start(n: usize) -> f64 {
+    if n <= 1 {
         1.875_104_068_711_961
     } else {
         (2.0 * n as f64 - 1.0) * PI / 2.0
-    };
+    }
+}
+
+fn cantilever_beta_newton(n: usize) -> Result<f64, crate::roots::RootError> {
     newton(
         |b| (b.cos() + 1.0 / b.cosh(), -b.sin() - b.tanh() / b.cosh()),
-        start,
+        cantilever_beta_start(n),
         50,
         1e-15,
     )
@@ -484,5 +493,27 @@ impl Basis {
         }
         let (head, tail) = out.split_at_mut(1 + nt);
         self.mixed_twist(xi, &head[1..], &mut Vec::new(), tail);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Newton converges, to a root of cos β cosh β = −1 that lies within e^{−β} of the
+    /// asymptote, for every index a basis could ask for.
+    #[test]
+    fn cantilever_newton_converges_to_n_400() {
+        for n in 1..=400 {
+            let beta = cantilever_beta_newton(n).unwrap_or_else(|e| panic!("n = {n}: {e}"));
+            assert!((beta.cos() + 1.0 / beta.cosh()).abs() < 1e-12);
+            if n >= 3 {
+                assert!(
+                    (beta - cantilever_beta_start(n)).abs()
+                        < (3.0 * (-beta).exp()).max(4.0 * f64::EPSILON * beta)
+                );
+            }
+        }
+        assert!((cantilever_beta(2) - 4.694_091_132_974_175).abs() < 1e-12);
     }
 }

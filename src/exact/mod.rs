@@ -33,9 +33,19 @@ pub fn cantilever_torsion(n: usize, gj: f64, im: f64, l: f64) -> f64 {
 /// Root λ_k of `cos λ cosh λ = 1` (k = 1, 2, …; free-free beam), by Newton's method on
 /// `cos λ − 1/cosh λ` from the asymptote (2k + 1)π/2.
 pub fn free_free_lambda(k: usize) -> f64 {
+    // Newton converges in a few steps for every k (see the test to k = 400); should it
+    // ever not, the start is within e^{-λ} of the root.
+    free_free_newton(k).unwrap_or_else(|_| free_free_start(k))
+}
+
+fn free_free_start(k: usize) -> f64 {
+    (2.0 * k as f64 + 1.0) * PI / 2.0
+}
+
+fn free_free_newton(k: usize) -> Result<f64, crate::roots::RootError> {
     newton(
         |b| (b.cos() - 1.0 / b.cosh(), -b.sin() + b.tanh() / b.cosh()),
-        (2.0 * k as f64 + 1.0) * PI / 2.0,
+        free_free_start(k),
         60,
         1e-15,
     )
@@ -56,6 +66,15 @@ pub fn free_free_torsion(k: usize, gj: f64, im: f64, l: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn free_free_newton_converges_to_k_400() {
+        for k in 1..=400 {
+            let l = free_free_newton(k).unwrap_or_else(|e| panic!("k = {k}: {e}"));
+            assert!((l.cos() - 1.0 / l.cosh()).abs() < 1e-12);
+            assert!((l - free_free_start(k)).abs() < 0.02);
+        }
+    }
 
     #[test]
     fn free_free_lambdas() {

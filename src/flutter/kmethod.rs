@@ -23,6 +23,7 @@ use super::strips::ModalAero;
 use super::track::{C64, CMatrix, CVector, assign, eigenvalues_complex, mac, null_vector};
 use crate::error::{FieldError, Rule, Value};
 use crate::model::{AeroField, Field};
+use crate::roots;
 
 /// Default number of reduced frequencies.
 pub const DEFAULT_K_POINTS: usize = 400;
@@ -248,7 +249,9 @@ pub fn k_method_around(
     })
 }
 
-/// g(k) = 0 between two tracked roots of one branch.
+/// g(k) = 0 between two tracked roots of one branch: the Illinois iteration
+/// ([`roots::illinois`]) on g of the root that continues the branch at each trial `k`, the
+/// one best correlated (MAC) with the roots at both ends of the current bracket.
 fn refine(
     sys: &KSystem,
     branch: usize,
@@ -256,42 +259,39 @@ fn refine(
     (kb, rb): (f64, &KRoot),
 ) -> Result<Option<FlutterPoint>, FlutterError> {
     let g = |r: &KRoot| r.z.im / r.z.re;
-    let (mut a, mut fa, mut qa) = (ka, g(ra), ra.q.clone());
-    let (mut b, mut fb, mut qb) = (kb, g(rb), rb.q.clone());
-    let mut best = rb.clone();
-    for _ in 0..100 {
-        let mut c = b - fb * (b - a) / (fb - fa);
-        let (lo, hi) = (a.min(b), a.max(b));
-        if !(c > lo && c < hi) {
-            c = 0.5 * (a + b);
-        }
-        let roots = sys.roots(c)?;
-        // The root continuing the branch: best correlated with both bracket ends.
-        let Some(rc) = roots.into_iter().filter(|r| r.z.re > 0.0).max_by(|x, y| {
-            let sx = mac(&qa, &x.q) + mac(&qb, &x.q);
-            let sy = mac(&qa, &y.q) + mac(&qb, &y.q);
-            sx.total_cmp(&sy)
-        }) else {
-            return Ok(None);
-        };
-        let fc = g(&rc);
-        let step = (c - b).abs();
-        best = rc.clone();
-        if fc == 0.0 || step <= 1e-13 * c {
-            b = c;
-            break;
-        }
-        if fc * fb < 0.0 {
-            a = b;
-            fa = fb;
-            qa = qb;
-        } else {
-            fa *= 0.5;
-        }
-        b = c;
-        fb = fc;
-        qb = rc.q;
+    let a = roots::End {
+        x: ka,
+        f: g(ra),
+        state: ra.clone(),
+    };
+    let b = roots::End {
+        x: kb,
+        f: g(rb),
+        state: rb.clone(),
+    };
+    let found = roots::illinois(
+        |k, lo: &roots::End<KRoot>, hi: &roots::End<KRoot>| {
+            let roots = sys.roots(k)?;
+            let rc = roots.into_iter().filter(|r| r.z.re > 0.0).max_by(|x, y| {
+                let sx = mac(&lo.state.q, &x.q) + mac(&hi.state.q, &x.q);
+                let sy = mac(&lo.state.q, &y.q) + mac(&hi.state.q, &y.q);
+                sx.total_cmp(&sy)
+            });
+            Ok::<_, FlutterError>(rc.map(|r| (g(&r), r)))
+        },
+        a,
+        b,
+        1e-13,
+        100,
+    )?;
+    // The branch lost (no root continues it), or no sign change to refine.
+    if matches!(
+        found.stop,
+        roots::Stop::Failed { .. } | roots::Stop::NotBracketed
+    ) {
+        return Ok(None);
     }
+    let (b, best) = (found.last.x, found.last.state);
     let Some((omega, speed, _)) = point(best.z, b, sys.modal.b_ref) else {
         return Ok(None);
     };

@@ -14,6 +14,7 @@
 use super::FemError;
 use super::banded::Factor;
 use super::mesh::System;
+use crate::roots;
 
 /// Relative width at which a Sturm bracket is final (the Rayleigh quotient takes over).
 const REL_TOL: f64 = 1e-11;
@@ -218,62 +219,42 @@ impl<'a> Sturm<'a> {
         if best.is_finite() { best } else { 0.0 }
     }
 
-    /// A narrow bracket of the one eigenvalue in `(a, b]`.
+    /// A narrow bracket of the one eigenvalue in `(a, b]`: the Illinois iteration
+    /// ([`roots::illinois`]) on `± |det| / |det(a)|`, whose sign comes from the Sturm count
+    /// (negative below the eigenvalue, positive above) and whose size from the log-determinant
+    /// of the same factorization.
     fn refine(&mut self, a: Probe, b: Probe) -> Result<(f64, f64), FemError> {
         let k = b.count;
-        // f = ± |det| / |det(a)|: negative below the eigenvalue, positive above.
         let ref_log = a.log_det.max(b.log_det);
         let val = |p: &Probe| -> f64 {
             let mag = (p.log_det - ref_log).clamp(-700.0, 700.0).exp();
             if p.count >= k { mag } else { -mag }
         };
-        let (mut x0, mut f0) = (a.sigma, val(&a));
-        let (mut x1, mut f1) = (b.sigma, val(&b));
-        let mut side = 0i32;
-        let mut width = x1 - x0;
-        for it in 0..200 {
-            if x1 - x0 <= REL_TOL * x1 {
-                break;
-            }
-            let mut x = if f1 != f0 {
-                x1 - f1 * (x1 - x0) / (f1 - f0)
-            } else {
-                0.5 * (x0 + x1)
-            };
-            // Every fourth step must have halved the bracket; otherwise bisect.
-            if it % 4 == 3 {
-                if x1 - x0 > 0.5 * width {
-                    x = 0.5 * (x0 + x1);
-                }
-                width = x1 - x0;
-            }
-            let margin = 0.25 * REL_TOL * x1;
-            if !(x > x0 + margin && x < x1 - margin) {
-                x = if x <= x0 + margin {
-                    x0 + margin.max(1e-3 * (x1 - x0))
-                } else {
-                    x1 - margin.max(1e-3 * (x1 - x0))
-                };
-            }
-            let p = self.probe(x)?;
-            let fx = val(&p);
-            if p.count >= k {
-                x1 = x;
-                f1 = fx;
-                if side == 1 {
-                    f0 *= 0.5;
-                }
-                side = 1;
-            } else {
-                x0 = x;
-                f0 = fx;
-                if side == -1 {
-                    f1 *= 0.5;
-                }
-                side = -1;
-            }
+        let lo = roots::End {
+            x: a.sigma,
+            f: val(&a),
+            state: (),
+        };
+        let hi = roots::End {
+            x: b.sigma,
+            f: val(&b),
+            state: (),
+        };
+        let found = roots::illinois(
+            |x, _, _| {
+                let p = self.probe(x)?;
+                Ok(Some((val(&p), ())))
+            },
+            lo,
+            hi,
+            REL_TOL,
+            200,
+        )?;
+        if found.stop == roots::Stop::Zero {
+            // An exact zero of the determinant: the eigenvalue itself.
+            return Ok((found.last.x, found.last.x));
         }
-        Ok((x0, x1))
+        Ok((found.lo.x, found.hi.x))
     }
 
     /// Eigenvalues and `M`-normalized eigenvectors from the Sturm brackets: inverse
