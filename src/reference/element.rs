@@ -43,32 +43,17 @@ fn legendre(t: f64) -> [f64; NQ] {
     ]
 }
 
-/// Gauss–Legendre nodes and weights on [0, 1] with `n` points (exact to degree 2n − 1), the
-/// nodes found by Newton's method on the Legendre polynomial.
+/// Gauss–Legendre nodes and weights on [0, 1] with `n` points (exact to degree 2n − 1): the
+/// project's one rule ([`crate::quadrature::gauss_legendre`]) mapped from [-1, 1], nodes in
+/// ascending order.
 pub fn gauss(n: usize) -> Vec<(f64, f64)> {
-    let mut out = Vec::with_capacity(n);
-    for i in 0..n {
-        let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        let mut dp = 1.0;
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, x);
-            for k in 2..=n {
-                let k = k as f64;
-                let p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            let (pn, pm) = if n == 0 { (1.0, 0.0) } else { (p1, p0) };
-            dp = n as f64 * (x * pn - pm) / (x * x - 1.0);
-            let step = pn / dp;
-            x -= step;
-            if step.abs() < 1e-16 {
-                break;
-            }
-        }
-        let w = 2.0 / ((1.0 - x * x) * dp * dp);
-        out.push((0.5 * (1.0 - x), 0.5 * w));
-    }
+    let rule = crate::quadrature::gauss_legendre(n);
+    let mut out: Vec<(f64, f64)> = rule
+        .nodes
+        .iter()
+        .zip(&rule.weights)
+        .map(|(&x, &w)| (0.5 * (1.0 + x), 0.5 * w))
+        .collect();
     out.sort_by(|a, b| a.0.total_cmp(&b.0));
     out
 }
