@@ -228,6 +228,11 @@ pub fn changes(old: &Model, new: &Model) -> Vec<Change> {
         b.coupling.map(|c| c.to_string()),
     );
     d.opt(
+        "analysis.basis",
+        a.basis.map(|c| c.to_string()),
+        b.basis.map(|c| c.to_string()),
+    );
+    d.opt(
         "analysis.bending_modes",
         a.bending_modes.map(|n| n.to_string()),
         b.bending_modes.map(|n| n.to_string()),

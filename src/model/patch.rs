@@ -459,10 +459,11 @@ fn fresh_conditions(conditions: &[Condition]) -> String {
     format!("[{}]", items.join(", "))
 }
 
-fn analysis_fields(a: &AnalysisDefaults) -> [(&'static str, Option<Value<'static>>); 6] {
+fn analysis_fields(a: &AnalysisDefaults) -> [(&'static str, Option<Value<'static>>); 7] {
     [
         ("case", a.case.map(|c| Value::Word(c.as_str()))),
         ("coupling", a.coupling.map(|c| Value::Word(c.as_str()))),
+        ("basis", a.basis.map(|c| Value::Word(c.as_str()))),
         ("bending_modes", a.bending_modes.map(Value::Int)),
         ("torsion_modes", a.torsion_modes.map(Value::Int)),
         ("omega_max", a.omega_max.map(Value::Num)),

@@ -352,3 +352,69 @@ fn the_first_point_mass_is_saved_as_one_entry_and_the_basis_follows() {
     press(&mut a, &mut s, "i");
     assert_eq!(a.analysis().basis, chosen);
 }
+
+/// A copy of a shipped model in a temporary directory, opened in the workbench.
+fn open_copy(name: &str) -> (tempfile::TempDir, PathBuf, String, App, Session) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(name);
+    let original = fs::read_to_string(crate::common::model_path(name)).unwrap();
+    fs::write(&path, &original).unwrap();
+    let state = dir.path().join("state");
+    let (a, s) = open(&path, &state);
+    (dir, path, original, a, s)
+}
+
+#[test]
+fn a_basis_chosen_with_e_is_saved_as_one_line_and_shown_as_a_change() {
+    // `e` then `s` rewrote the whole file (its comments lost): the patcher had no
+    // `analysis.basis`, so the patched text did not read back; and the recovery view's compare
+    // called a basis-only difference "same model".
+    let (_d, path, original, mut a, mut s) = open_copy("goland_wing.yaml");
+    assert_eq!(a.analysis().basis.as_str(), "cantilever");
+    press(&mut a, &mut s, "e");
+    let diff: Vec<String> = wingmodes::model::changes(a.saved_model(), &a.document())
+        .iter()
+        .map(ToString::to_string)
+        .collect();
+    assert_eq!(diff, ["analysis.basis: inserted enriched"]);
+    press(&mut a, &mut s, "s");
+    let m = message(&a);
+    assert!(m.contains("the rest of the file kept"), "{m}");
+    let saved = fs::read_to_string(&path).unwrap();
+    assert_eq!(
+        line_diff(&original, &saved),
+        (vec![], vec!["  basis: enriched".to_string()])
+    );
+    assert!(!a.modified());
+}
+
+#[test]
+fn a_refused_edit_of_an_absent_aero_key_leaves_the_file_without_it() {
+    // Refusing lift slope 0 on a file without `lift_slope` took the edit back by setting the
+    // default, 2π, so the model gained the key and the next save added
+    // `lift_slope: 6.283185307179586`.
+    let (_d, path, original, mut a, mut s) = open_copy("goland_wing.yaml");
+    let before = a.model().clone();
+    press(&mut a, &mut s, "<Tab>jjjjjjjjjjj");
+    assert_eq!(
+        a.current_target(),
+        Some(wingmodes::model::Field::Aero(
+            wingmodes::model::AeroField::LiftSlope
+        ))
+    );
+    press(&mut a, &mut s, "<Enter><C-u>0<Enter>");
+    let m = message(&a);
+    assert!(m.starts_with("refused"), "{m}");
+    assert_eq!(a.model(), &before);
+    assert!(!a.modified());
+    // The next save of another edit changes that edit's line only.
+    press(&mut a, &mut s, "kk<Enter><C-u>250<Enter>s");
+    let saved = fs::read_to_string(&path).unwrap();
+    assert_eq!(
+        line_diff(&original, &saved),
+        (
+            vec!["  speed_max: 300".to_string()],
+            vec!["  speed_max: 250".to_string()]
+        )
+    );
+}

@@ -1160,6 +1160,10 @@ impl App {
         };
         let basis_before = self.analysis.basis;
         let follows = self.follows_default_basis(&change);
+        // A refused edit restores this copy rather than applying the change backwards: taking
+        // back an edit of an optional key the file lacks would set its default (2π for
+        // `lift_slope`), and the next save would add the key.
+        let before = self.model.clone();
         self.apply(&change, true);
         if let Err(mut e) = self.model.validate() {
             // An x edit that puts the row out of order is refused as that row's, not as the
@@ -1173,7 +1177,7 @@ impl App {
             {
                 e = local;
             }
-            self.apply(&change, false);
+            self.model = before;
             let e = blame_edited(e, &change, &self.model);
             self.error(format!("refused: {e}"));
             return false;
@@ -1187,7 +1191,7 @@ impl App {
         }
         if let Err(e) = self.resolve() {
             if self.solution.is_some() {
-                self.apply(&change, false);
+                self.model = before;
                 self.analysis.basis = basis_before;
                 self.solve_error = None;
                 self.error(format!("refused: {what}: cannot solve: {e}"));
