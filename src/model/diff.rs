@@ -3,9 +3,10 @@
 
 use std::fmt;
 
-use super::patch::{Op, align};
-use super::schema::{Condition, Model, PointMass, Station, StructuralDamping};
-use super::yaml::num;
+use super::registry::{self, FieldSpec};
+use super::schema::{Condition, Model};
+use super::yaml::align::{Op, align};
+use super::yaml::write::flow_map;
 
 /// One difference: a value changed (`stations[2].EI: 8e9 -> 1.2e10`), a row inserted or
 /// deleted (`stations[3]: inserted { x: 0.5, ... }`), a key that only one side has.
@@ -30,86 +31,20 @@ impl fmt::Display for Change {
     }
 }
 
-/// An optional number as it is shown: the number, or `(none)`.
-fn opt_num(v: Option<f64>) -> String {
-    v.map_or_else(|| "(none)".to_string(), num)
+/// An item's values, key by key, as they are shown (`(none)` for an absent one).
+fn item_values<T>(specs: &'static [FieldSpec<T>], t: &T) -> Vec<(&'static str, String)> {
+    specs
+        .iter()
+        .map(|s| {
+            let v = (s.get)(t).map_or_else(|| "(none)".to_string(), |v| v.shown());
+            (s.key, v)
+        })
+        .collect()
 }
 
-fn station_text(s: &Station) -> String {
-    let mut t = format!(
-        "{{ x: {}, m: {}, me: {}, Im: {}, EI: {}, GJ: {}",
-        num(s.x),
-        num(s.m),
-        num(s.me),
-        num(s.im),
-        num(s.ei),
-        num(s.gj)
-    );
-    if let Some(c) = s.chord {
-        t.push_str(&format!(", chord: {}", num(c)));
-    }
-    if let Some(e) = s.ea {
-        t.push_str(&format!(", ea: {}", num(e)));
-    }
-    t.push_str(" }");
-    t
-}
-
-fn station_values(s: &Station) -> [(&'static str, String); 8] {
-    [
-        ("x", num(s.x)),
-        ("m", num(s.m)),
-        ("me", num(s.me)),
-        ("Im", num(s.im)),
-        ("EI", num(s.ei)),
-        ("GJ", num(s.gj)),
-        ("chord", opt_num(s.chord)),
-        ("ea", opt_num(s.ea)),
-    ]
-}
-
-fn point_mass_text(p: &PointMass) -> String {
-    format!(
-        "{{ name: {:?}, x: {}, mass: {}, me: {}, Im: {} }}",
-        p.name,
-        num(p.x),
-        num(p.mass),
-        num(p.me),
-        num(p.im)
-    )
-}
-
-fn point_mass_values(p: &PointMass) -> [(&'static str, String); 5] {
-    [
-        ("name", format!("{:?}", p.name)),
-        ("x", num(p.x)),
-        ("mass", num(p.mass)),
-        ("me", num(p.me)),
-        ("Im", num(p.im)),
-    ]
-}
-
-/// A list of numbers as a flow sequence: `[0.02, 0.03]`.
-fn list_text(v: &[f64]) -> String {
-    let items: Vec<String> = v.iter().map(|x| num(*x)).collect();
-    format!("[{}]", items.join(", "))
-}
-
-fn condition_values(c: &Condition) -> [(&'static str, String); 3] {
-    [
-        ("altitude", opt_num(c.altitude)),
-        ("density", opt_num(c.density)),
-        ("speed_of_sound", opt_num(c.speed_of_sound)),
-    ]
-}
-
-fn condition_text(c: &Condition) -> String {
-    let parts: Vec<String> = condition_values(c)
-        .into_iter()
-        .filter(|(_, v)| v != "(none)")
-        .map(|(k, v)| format!("{k}: {v}"))
-        .collect();
-    format!("{{ {} }}", parts.join(", "))
+/// An item as one flow map of the values it has.
+fn item_text<T>(specs: &'static [FieldSpec<T>], t: &T) -> String {
+    flow_map(registry::values(specs, t).map(|(k, v)| (k, v.shown())))
 }
 
 struct Diff {
@@ -117,33 +52,38 @@ struct Diff {
 }
 
 impl Diff {
-    fn value(&mut self, path: impl Into<String>, old: String, new: String) {
+    fn opt(&mut self, path: String, old: Option<String>, new: Option<String>) {
         if old != new {
-            self.out.push(Change {
-                path: path.into(),
-                old: Some(old),
-                new: Some(new),
-            });
+            self.out.push(Change { path, old, new });
         }
     }
 
-    fn opt(&mut self, path: &str, old: Option<String>, new: Option<String>) {
-        if old != new {
-            self.out.push(Change {
-                path: path.into(),
-                old,
-                new,
-            });
+    /// Every key of a block (`prefix.key`; the key alone at the top level), where one side
+    /// may not have the block at all.
+    fn block<T>(
+        &mut self,
+        prefix: &str,
+        specs: &'static [FieldSpec<T>],
+        old: Option<&T>,
+        new: Option<&T>,
+    ) {
+        for s in specs {
+            let path = if prefix.is_empty() {
+                s.key.to_string()
+            } else {
+                format!("{prefix}.{}", s.key)
+            };
+            let shown = |t: Option<&T>| t.and_then(|t| (s.get)(t)).map(|v| v.shown());
+            self.opt(path, shown(old), shown(new));
         }
     }
 
-    fn list<T: PartialEq, const N: usize>(
+    fn list<T: PartialEq>(
         &mut self,
         path: &str,
         old: &[T],
         new: &[T],
-        text: fn(&T) -> String,
-        values: fn(&T) -> [(&'static str, String); N],
+        specs: &'static [FieldSpec<T>],
     ) {
         if old == new {
             return;
@@ -151,19 +91,22 @@ impl Diff {
         for op in align(old, new) {
             match op {
                 Op::Modify(o, n) => {
-                    for ((k, a), (_, b)) in values(&old[o]).into_iter().zip(values(&new[n])) {
-                        self.value(format!("{path}[{n}].{k}"), a, b);
+                    let pairs = item_values(specs, &old[o])
+                        .into_iter()
+                        .zip(item_values(specs, &new[n]));
+                    for ((k, a), (_, b)) in pairs {
+                        self.opt(format!("{path}[{n}].{k}"), Some(a), Some(b));
                     }
                 }
                 Op::Delete(o) => self.out.push(Change {
                     path: format!("{path}[{o}]"),
-                    old: Some(text(&old[o])),
+                    old: Some(item_text(specs, &old[o])),
                     new: None,
                 }),
                 Op::Insert(n, _) => self.out.push(Change {
                     path: format!("{path}[{n}]"),
                     old: None,
-                    new: Some(text(&new[n])),
+                    new: Some(item_text(specs, &new[n])),
                 }),
             }
         }
@@ -172,135 +115,43 @@ impl Diff {
 
 /// Every difference between `old` and `new`, in schema order: top-level values, stations
 /// (rows lined up, so an inserted row is one change, not a shift of all that follow), the
-/// fuselage, point masses, the suspension and the analysis defaults.
+/// fuselage, point masses, the suspension, the analysis defaults and the aerodynamic data.
 pub fn changes(old: &Model, new: &Model) -> Vec<Change> {
     let mut d = Diff { out: Vec::new() };
-    d.value("name", format!("{:?}", old.name), format!("{:?}", new.name));
-    d.value(
-        "units",
-        format!("{:?}", old.units),
-        format!("{:?}", new.units),
-    );
-    d.value("semispan", num(old.semispan), num(new.semispan));
-    d.value("sweep_deg", num(old.sweep_deg), num(new.sweep_deg));
-    d.list(
-        "stations",
-        &old.stations,
-        &new.stations,
-        station_text,
-        station_values,
-    );
-    let (fo, fnew) = (&old.fuselage, &new.fuselage);
-    d.value("fuselage.mass", num(fo.mass), num(fnew.mass));
-    d.value("fuselage.e", num(fo.e), num(fnew.e));
-    d.value(
-        "fuselage.pitch_inertia",
-        num(fo.pitch_inertia),
-        num(fnew.pitch_inertia),
-    );
-    d.value(
-        "fuselage.roll_inertia",
-        num(fo.roll_inertia),
-        num(fnew.roll_inertia),
+    d.block("", registry::TOP, Some(old), Some(new));
+    d.list("stations", &old.stations, &new.stations, registry::STATION);
+    d.block(
+        "fuselage",
+        registry::FUSELAGE,
+        Some(&old.fuselage),
+        Some(&new.fuselage),
     );
     d.list(
         "point_masses",
         &old.point_masses,
         &new.point_masses,
-        point_mass_text,
-        point_mass_values,
+        registry::POINT_MASS,
     );
-    d.value(
-        "suspension.stiffness",
-        num(old.suspension.stiffness),
-        num(new.suspension.stiffness),
+    d.block(
+        "suspension",
+        registry::SUSPENSION,
+        Some(&old.suspension),
+        Some(&new.suspension),
     );
-    d.value("suspension.e", num(old.suspension.e), num(new.suspension.e));
-    let (a, b) = (&old.analysis, &new.analysis);
-    d.opt(
-        "analysis.case",
-        a.case.map(|c| c.to_string()),
-        b.case.map(|c| c.to_string()),
-    );
-    d.opt(
-        "analysis.coupling",
-        a.coupling.map(|c| c.to_string()),
-        b.coupling.map(|c| c.to_string()),
-    );
-    d.opt(
-        "analysis.basis",
-        a.basis.map(|c| c.to_string()),
-        b.basis.map(|c| c.to_string()),
-    );
-    d.opt(
-        "analysis.bending_modes",
-        a.bending_modes.map(|n| n.to_string()),
-        b.bending_modes.map(|n| n.to_string()),
-    );
-    d.opt(
-        "analysis.torsion_modes",
-        a.torsion_modes.map(|n| n.to_string()),
-        b.torsion_modes.map(|n| n.to_string()),
-    );
-    d.opt(
-        "analysis.omega_max",
-        a.omega_max.map(num),
-        b.omega_max.map(num),
-    );
-    d.opt(
-        "analysis.sweep_points",
-        a.sweep_points.map(|n| n.to_string()),
-        b.sweep_points.map(|n| n.to_string()),
+    d.block(
+        "analysis",
+        registry::ANALYSIS,
+        Some(&old.analysis),
+        Some(&new.analysis),
     );
     let (a, b) = (old.aero.as_ref(), new.aero.as_ref());
-    d.opt(
-        "aero.density",
-        a.map(|x| num(x.density)),
-        b.map(|x| num(x.density)),
-    );
-    d.opt(
-        "aero.speed_max",
-        a.map(|x| num(x.speed_max)),
-        b.map(|x| num(x.speed_max)),
-    );
-    d.opt(
-        "aero.speed_points",
-        a.and_then(|x| x.speed_points).map(|n| n.to_string()),
-        b.and_then(|x| x.speed_points).map(|n| n.to_string()),
-    );
-    d.opt(
-        "aero.lift_slope",
-        a.and_then(|x| x.lift_slope).map(num),
-        b.and_then(|x| x.lift_slope).map(num),
-    );
-    d.opt(
-        "aero.modes",
-        a.and_then(|x| x.modes).map(|n| n.to_string()),
-        b.and_then(|x| x.modes).map(|n| n.to_string()),
-    );
-    let damping = |x: &crate::model::Aero| {
-        x.structural_damping.as_ref().map(|d| match d {
-            StructuralDamping::All(g) => num(*g),
-            StructuralDamping::PerMode(v) => list_text(v),
-        })
-    };
-    d.opt(
-        "aero.structural_damping",
-        a.and_then(damping),
-        b.and_then(damping),
-    );
-    d.opt(
-        "aero.speed_of_sound",
-        a.and_then(|x| x.speed_of_sound).map(num),
-        b.and_then(|x| x.speed_of_sound).map(num),
-    );
+    d.block("aero", registry::AERO, a, b);
     let none: Vec<Condition> = Vec::new();
     d.list(
-        "aero.conditions",
+        &format!("aero.{}", registry::CONDITIONS),
         a.map_or(&none, |x| &x.conditions),
         b.map_or(&none, |x| &x.conditions),
-        condition_text,
-        condition_values,
+        registry::CONDITION,
     );
     d.out
 }

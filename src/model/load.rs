@@ -17,11 +17,12 @@ use std::fmt;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
+use super::field::{AeroField, Field};
 use super::identity::FileIdentity;
-use super::original::OriginalText;
 use super::prescan::{Limits, prescan};
 use super::schema::Model;
-use super::yaml::num;
+use super::yaml::locate::{Kind, NodeId, locate};
+use super::yaml::{OriginalText, num};
 use crate::error::{IoReason, LoadError, LoadProblem};
 
 /// Largest model text accepted from any source (file or standard input), in bytes: 16 MiB.
@@ -151,7 +152,7 @@ impl Model {
     pub fn from_yaml_str(text: &str, origin: &str) -> Result<Model, LoadError> {
         let model = deserialize_model(text, origin)?;
         model.validate().map_err(|e| {
-            let problem = match super::locate::field_position(text, e.path) {
+            let problem = match field_position(text, e.path) {
                 Some((line, column)) => LoadProblem::InvalidAt {
                     error: e,
                     line,
@@ -406,6 +407,70 @@ pub fn short_numbers(msg: &str) -> String {
     }
     out.push_str(&msg[copied..]);
     out
+}
+
+/// The 1-based line and column (in characters) of the node a field path names in a model's
+/// text, or of the nearest enclosing node the text has (a field left out of a station is
+/// located at its station). `None` when the text does not locate (it then did not parse).
+fn field_position(text: &str, field: Field) -> Option<(usize, usize)> {
+    let tree = locate(text).ok()?;
+    let get = |map: NodeId, key: &str| -> Option<NodeId> {
+        match &tree.nodes.get(map)?.kind {
+            Kind::Map { entries, .. } => entries
+                .iter()
+                .find(|e| e.key(text) == key)
+                .map(|e| e.value()),
+            _ => None,
+        }
+    };
+    let item = |seq: NodeId, i: usize| -> Option<NodeId> {
+        match &tree.nodes.get(seq)?.kind {
+            Kind::Seq { items, .. } => items.get(i).copied(),
+            _ => None,
+        }
+    };
+    let root = tree.root;
+    let path: (&str, Option<usize>, Option<&str>) = match field {
+        Field::Semispan => ("semispan", None, None),
+        Field::SweepDeg => ("sweep_deg", None, None),
+        Field::Stations => ("stations", None, None),
+        Field::Station(i, q) => ("stations", Some(i), Some(q.name())),
+        Field::PointMass(i, q) => ("point_masses", Some(i), Some(q.name())),
+        Field::Fuselage(q) => ("fuselage", None, Some(q.name())),
+        Field::Suspension(q) => ("suspension", None, Some(q.name())),
+        Field::Analysis(q) | Field::Setting(q) => ("analysis", None, Some(q.name())),
+        Field::Aero(q) => {
+            // A list's entry: the item, or the key of the item.
+            let aero = get(root, "aero")?;
+            let list = get(aero, q.name());
+            let node = match (q, list) {
+                (AeroField::ModeDamping(i), Some(l)) => item(l, i).unwrap_or(l),
+                (AeroField::Condition(i, c), Some(l)) => {
+                    let it = item(l, i).unwrap_or(l);
+                    get(it, c.name()).unwrap_or(it)
+                }
+                (_, Some(l)) => l,
+                (_, None) => aero,
+            };
+            let start = tree.nodes.get(node)?.start().min(text.len());
+            let before = text.get(..start)?;
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            return Some((line, column));
+        }
+    };
+    let mut node = get(root, path.0)?;
+    if let Some(i) = path.1 {
+        node = item(node, i).unwrap_or(node);
+    }
+    if let Some(k) = path.2 {
+        node = get(node, k).unwrap_or(node);
+    }
+    let start = tree.nodes.get(node)?.start().min(text.len());
+    let before = text.get(..start)?;
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    Some((line, column))
 }
 
 #[cfg(test)]

@@ -8,13 +8,13 @@
 //! | `validate.rs` | every rule of the schema, as named checks |
 //! | `load.rs` | the one input path: regular files and `-` only, a size cap, pre-scan, parse, validate ([`Model::load`], [`load_for_edit`]) |
 //! | `prescan.rs` | a linear scan that bounds nesting depth and alias expansion before serde_yaml parses ([`prescan()`]) |
-//! | `yaml.rs` | the full YAML writer ([`Model::to_yaml`]) and the number format ([`num`]) |
+//! | `registry.rs` | every key of the schema, once: kind, presence, value access (drives the three below) |
+//! | `writer.rs` | the full YAML writer ([`Model::to_yaml`]) |
 //! | `patch.rs` | the text to save: only the changed values rewritten, in place ([`save_text`]) |
-//! | `locate.rs` | where every node of a YAML text lies, from saphyr-parser's event spans (for `patch.rs`) |
-//! | `original.rs` | the text a model came from, located once for patching ([`OriginalText`]) |
+//! | `diff.rs` | what differs between two models, field by field ([`changes`]) |
+//! | `yaml/` | a YAML text layer that knows no schema: where every node lies (`locate`), the text a model came from, located once ([`OriginalText`]), values as text and the number format ([`num`]), byte-exact edits (`edit`, `items`), list alignment (`align`), new layouts (`write`) |
 //! | `save.rs` | atomic saves through the path that was opened; changes made elsewhere detected ([`save()`]) |
 //! | `identity.rs` | size, modification time and hash of a file as loaded ([`FileIdentity`]) |
-//! | `diff.rs` | what differs between two models, field by field ([`changes`]) |
 //! | `table.rs` | properties at any point of the span, one interpolation for every consumer ([`StationTable`]) |
 //!
 //! A workbench session uses them like this:
@@ -52,14 +52,14 @@ mod diff;
 mod field;
 mod identity;
 mod load;
-mod locate;
-mod original;
 mod patch;
 mod prescan;
+mod registry;
 mod save;
 mod schema;
 pub mod table;
 mod validate;
+mod writer;
 mod yaml;
 
 pub use diff::{Change, changes};
@@ -73,8 +73,7 @@ pub use load::{
     STDIN_NAME, SourceText, deserialize_model, load_for_edit, read_regular_file, read_source,
     short_numbers,
 };
-pub use original::OriginalText;
-pub use patch::{Edit, EditKind, Layout, RewriteReason, SaveText, save_text};
+pub use patch::{Layout, RewriteReason, SaveText, save_text};
 pub use prescan::{Limits, prescan};
 pub use save::{
     ChangedOnDisk, DiskState, Expect, SaveAsTarget, SaveOutcome, Saved, expand_tilde, save,
@@ -90,4 +89,4 @@ pub use validate::{
     FLUTTER_MODES, MACH_LIMIT, MAX_MODES, SPEED_POINTS, SWEEP_POINTS, check_mode_count,
     check_station_x, check_sweep_points, speeds_of_sound,
 };
-pub use yaml::num;
+pub use yaml::{Edit, EditKind, LocateError, Obstacle, OriginalText, Unsupported, num};

@@ -23,7 +23,7 @@ pub enum Case {
 impl Case {
     pub const ALL: [Case; 3] = [Case::Symmetric, Case::Antisymmetric, Case::Cantilever];
 
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             Case::Symmetric => "symmetric",
             Case::Antisymmetric => "antisymmetric",
@@ -78,7 +78,7 @@ pub enum Coupling {
 impl Coupling {
     pub const ALL: [Coupling; 3] = [Coupling::Coupled, Coupling::Bending, Coupling::Torsion];
 
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             Coupling::Coupled => "coupled",
             Coupling::Bending => "bending",
@@ -141,7 +141,7 @@ pub enum BasisKind {
 impl BasisKind {
     pub const ALL: [BasisKind; 2] = [BasisKind::Cantilever, BasisKind::Enriched];
 
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             BasisKind::Cantilever => "cantilever",
             BasisKind::Enriched => "enriched",

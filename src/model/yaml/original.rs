@@ -4,8 +4,8 @@
 //! parsing it with serde_yaml: some 0.35 s each for a 100,000-station model on the reference
 //! machine. A save needs both, one after the other (locate the old text, patch, parse the new
 //! text to check it), which would be close to a second. So the located structure is kept with
-//! the text and computed while something else runs: [`super::load_for_edit`] locates the file
-//! while serde_yaml parses it, and [`super::save_text`] locates the text it returns (the
+//! the text and computed while something else runs: [`crate::model::load_for_edit`] locates the file
+//! while serde_yaml parses it, and [`crate::model::save_text`] locates the text it returns (the
 //! original of the next save) while serde_yaml checks it. Each runs on a second thread, only
 //! for texts large enough to be worth one.
 
@@ -14,7 +14,7 @@ use std::ops::Deref;
 use std::sync::OnceLock;
 
 use super::locate::{LocateError, Tree, locate};
-use super::prescan::{Limits, prescan};
+use crate::model::prescan::{Limits, prescan};
 
 /// Texts smaller than this are located when first needed, on the calling thread: a thread
 /// costs more than their parse.
@@ -65,7 +65,7 @@ impl OriginalText {
     /// given a text the loader would refuse.
     pub(crate) fn tree(&self) -> &Result<Tree, LocateError> {
         self.located.get_or_init(|| {
-            prescan(&self.text, &Limits::MODEL).map_err(|e| LocateError::Parse(e.to_string()))?;
+            prescan(&self.text, &Limits::MODEL).map_err(LocateError::PreScan)?;
             locate(&self.text)
         })
     }

@@ -15,8 +15,10 @@
 
 use std::collections::HashMap;
 
-use saphyr_parser::{Event, Parser, ScalarStyle, Span};
+use saphyr_parser::{Event, Parser, ScalarStyle, ScanError, Span};
 use thiserror::Error;
+
+use crate::error::PreScanError;
 
 pub(crate) type NodeId = usize;
 
@@ -116,9 +118,20 @@ impl Tree {
 
 /// Why a text could not be located.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
-pub(crate) enum LocateError {
-    #[error("the YAML parser refused it: {0}")]
-    Parse(String),
+pub enum LocateError {
+    /// The event parser refused the text.
+    #[error("{0}")]
+    Parse(ScanError),
+    /// The pre-scan refused the text (the loader would refuse it too).
+    #[error("{0}")]
+    PreScan(PreScanError),
+    /// The events do not make a document (a collection closed that was not open).
+    #[error("unbalanced collection")]
+    Unbalanced,
+    /// A mapping ended between a key and its value.
+    #[error("a key without a value")]
+    KeyWithoutValue,
+    /// A construct the locator does not handle.
     #[error("it has {0}")]
     Unsupported(&'static str),
 }
@@ -189,7 +202,7 @@ pub(crate) fn locate(text: &str) -> Result<Tree, LocateError> {
     let mut aliases: HashMap<usize, Vec<NodeId>> = HashMap::new();
 
     while let Some(ev) = parser.next_event() {
-        let (event, span): (Event, Span) = ev.map_err(|e| LocateError::Parse(e.to_string()))?;
+        let (event, span): (Event, Span) = ev.map_err(LocateError::Parse)?;
         match event {
             Event::StreamStart | Event::DocumentStart(_) | Event::Nothing => {}
             Event::DocumentEnd | Event::StreamEnd => break,
@@ -311,12 +324,12 @@ pub(crate) fn locate(text: &str) -> Result<Tree, LocateError> {
             }
             Event::MappingEnd | Event::SequenceEnd => {
                 let Some(open) = stack.pop() else {
-                    return Err(LocateError::Parse("unbalanced collection".into()));
+                    return Err(LocateError::Unbalanced);
                 };
                 let id = match open {
                     Open::Map { id, pending_key } => {
                         if pending_key.is_some() {
-                            return Err(LocateError::Parse("a key without a value".into()));
+                            return Err(LocateError::KeyWithoutValue);
                         }
                         id
                     }
@@ -461,71 +474,6 @@ fn quoted_end(b: &[u8], start: usize) -> Option<usize> {
         i += 1;
     }
     None
-}
-
-/// The 1-based line and column (in characters) of the node a field path names in a model's
-/// text, or of the nearest enclosing node the text has (a field left out of a station is
-/// located at its station). `None` when the text does not locate (it then did not parse).
-pub(crate) fn field_position(text: &str, field: crate::model::Field) -> Option<(usize, usize)> {
-    use crate::model::Field;
-    let tree = locate(text).ok()?;
-    let get = |map: NodeId, key: &str| -> Option<NodeId> {
-        match &tree.nodes.get(map)?.kind {
-            Kind::Map { entries, .. } => entries
-                .iter()
-                .find(|e| e.key(text) == key)
-                .map(|e| e.value()),
-            _ => None,
-        }
-    };
-    let item = |seq: NodeId, i: usize| -> Option<NodeId> {
-        match &tree.nodes.get(seq)?.kind {
-            Kind::Seq { items, .. } => items.get(i).copied(),
-            _ => None,
-        }
-    };
-    let root = tree.root;
-    let path: (&str, Option<usize>, Option<&str>) = match field {
-        Field::Semispan => ("semispan", None, None),
-        Field::SweepDeg => ("sweep_deg", None, None),
-        Field::Stations => ("stations", None, None),
-        Field::Station(i, q) => ("stations", Some(i), Some(q.name())),
-        Field::PointMass(i, q) => ("point_masses", Some(i), Some(q.name())),
-        Field::Fuselage(q) => ("fuselage", None, Some(q.name())),
-        Field::Suspension(q) => ("suspension", None, Some(q.name())),
-        Field::Analysis(q) | Field::Setting(q) => ("analysis", None, Some(q.name())),
-        Field::Aero(q) => {
-            // A list's entry: the item, or the key of the item.
-            let aero = get(root, "aero")?;
-            let list = get(aero, q.name());
-            let node = match (q, list) {
-                (crate::model::AeroField::ModeDamping(i), Some(l)) => item(l, i).unwrap_or(l),
-                (crate::model::AeroField::Condition(i, c), Some(l)) => {
-                    let it = item(l, i).unwrap_or(l);
-                    get(it, c.name()).unwrap_or(it)
-                }
-                (_, Some(l)) => l,
-                (_, None) => aero,
-            };
-            let start = tree.nodes.get(node)?.start().min(text.len());
-            let before = text.get(..start)?;
-            let line = before.matches('\n').count() + 1;
-            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-            return Some((line, column));
-        }
-    };
-    let mut node = get(root, path.0)?;
-    if let Some(i) = path.1 {
-        node = item(node, i).unwrap_or(node);
-    }
-    if let Some(k) = path.2 {
-        node = get(node, k).unwrap_or(node);
-    }
-    let start = tree.nodes.get(node)?.start().min(text.len());
-    let before = text.get(..start)?;
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    Some((line, column))
 }
 
 #[cfg(test)]
