@@ -13,17 +13,16 @@
 //! patcher's locator, and all YAML writing is in the writer and the patcher, so replacing it
 //! touches this module only.
 
-use std::fmt;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
+use super::error::{IoReason, LoadError, LoadProblem};
 use super::field::{AeroField, Field};
-use super::identity::FileIdentity;
+use super::identity::{FileIdentity, FileKind};
 use super::prescan::{Limits, prescan};
 use super::schema::Model;
 use super::yaml::locate::{Kind, NodeId, locate};
 use super::yaml::{OriginalText, num};
-use crate::error::{IoReason, LoadError, LoadProblem};
 
 /// Largest model text accepted from any source (file or standard input), in bytes: 16 MiB.
 ///
@@ -42,65 +41,6 @@ pub const EMBEDDED_EXAMPLE: &str = include_str!("../../models/naca_tn1747_swept.
 pub const EMBEDDED_NAME: &str = "naca_tn1747_swept.yaml (embedded)";
 /// The origin named in errors for a model read from standard input.
 pub const STDIN_NAME: &str = "<stdin>";
-
-/// What kind of thing a path names, for the message that refuses it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FileKind {
-    Regular,
-    Directory,
-    Symlink,
-    Fifo,
-    CharDevice,
-    BlockDevice,
-    Socket,
-    Other,
-}
-
-impl FileKind {
-    /// The kind of a file type (as `stat` or `lstat` reports it).
-    pub fn of(t: std::fs::FileType) -> FileKind {
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::FileTypeExt;
-            if t.is_fifo() {
-                return FileKind::Fifo;
-            }
-            if t.is_char_device() {
-                return FileKind::CharDevice;
-            }
-            if t.is_block_device() {
-                return FileKind::BlockDevice;
-            }
-            if t.is_socket() {
-                return FileKind::Socket;
-            }
-        }
-        if t.is_file() {
-            FileKind::Regular
-        } else if t.is_dir() {
-            FileKind::Directory
-        } else if t.is_symlink() {
-            FileKind::Symlink
-        } else {
-            FileKind::Other
-        }
-    }
-}
-
-impl fmt::Display for FileKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            FileKind::Regular => "a regular file",
-            FileKind::Directory => "a directory",
-            FileKind::Symlink => "a symbolic link",
-            FileKind::Fifo => "a FIFO (named pipe)",
-            FileKind::CharDevice => "a character device",
-            FileKind::BlockDevice => "a block device",
-            FileKind::Socket => "a socket",
-            FileKind::Other => "not a regular file",
-        })
-    }
-}
 
 /// Where a model's text came from.
 #[derive(Debug, Clone, PartialEq, Eq)]

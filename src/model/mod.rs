@@ -3,6 +3,7 @@
 //!
 //! | file | job |
 //! | --- | --- |
+//! | `error.rs` | the model's errors: validation ([`FieldError`]), loading ([`LoadError`]), the pre-scan, saving ([`SaveError`], [`SaveTextError`]) |
 //! | `schema.rs` | the types a model file is made of: [`Model`], [`Station`], [`Case`], ... |
 //! | `field.rs` | field paths ([`Field`]): names for messages, value access for editing |
 //! | `validate.rs` | every rule of the schema, as named checks |
@@ -49,6 +50,7 @@
 //! `docs/method.md` §"Physical model" says what every quantity means.
 
 mod diff;
+pub mod error;
 mod field;
 mod identity;
 mod load;
@@ -63,25 +65,27 @@ mod writer;
 mod yaml;
 
 pub use diff::{Change, changes};
+pub use error::{
+    FieldError, IoReason, LoadError, LoadProblem, ReadBackError, SaveError, SaveTextError,
+};
 pub use field::{
     AeroField, ConditionField, Field, FuselageField, PointMassField, Setting, StationField,
     SuspensionField,
 };
-pub use identity::FileIdentity;
+pub use identity::{FileIdentity, FileKind};
 pub use load::{
-    EMBEDDED_EXAMPLE, EMBEDDED_NAME, FileKind, Follow, LoadedModel, MAX_FILE_BYTES, Origin,
-    STDIN_NAME, SourceText, deserialize_model, load_for_edit, read_regular_file, read_source,
-    short_numbers,
+    EMBEDDED_EXAMPLE, EMBEDDED_NAME, Follow, LoadedModel, MAX_FILE_BYTES, Origin, STDIN_NAME,
+    SourceText, deserialize_model, load_for_edit, read_regular_file, read_source, short_numbers,
 };
 pub use patch::{Layout, RewriteReason, SaveText, save_text};
-pub use prescan::{Limits, prescan};
+pub use prescan::{Limits, PreScanError, PreScanErrorKind, prescan};
 pub use save::{
     ChangedOnDisk, DiskState, Expect, SaveAsTarget, SaveOutcome, Saved, expand_tilde, save,
     save_as_target,
 };
 pub use schema::{
     Aero, AnalysisDefaults, BasisKind, Case, Condition, Coupling, DEFAULT_FLUTTER_MODES,
-    DEFAULT_LIFT_SLOPE, DEFAULT_SPEED_POINTS, Fuselage, Model, PointMass, Station,
+    DEFAULT_LIFT_SLOPE, DEFAULT_SPEED_POINTS, Fuselage, Model, ParseNameError, PointMass, Station,
     StructuralDamping, Suspension,
 };
 pub use table::{Side, StationTable};

@@ -50,6 +50,7 @@
 
 use std::fmt;
 
+use super::error::{ReadBackError, SaveTextError};
 use super::load::deserialize_model;
 use super::registry::{self, FieldSpec, TOP_KEYS};
 use super::schema::{Aero, AnalysisDefaults, Condition, Fuselage, Model, PointMass, Suspension};
@@ -58,7 +59,6 @@ use super::yaml::edit::{Editor, FieldChanges, ItemFields, Place, Plan, unsupport
 use super::yaml::locate::{Kind, NodeId, Tree};
 use super::yaml::write::{block_entries, block_items, flow_map};
 use super::yaml::{Edit, EditKind, LocateError, Obstacle, OriginalText, Unsupported, Value};
-use crate::error::SaveTextError;
 
 /// The text to save for an edited model.
 #[derive(Debug, Clone, PartialEq)]
@@ -148,11 +148,12 @@ pub fn save_text(
     })
 }
 
-fn reads_back(text: &str, model: &Model) -> Result<(), String> {
+/// Whether `text` reads back to exactly `model`.
+fn reads_back(text: &str, model: &Model) -> Result<(), ReadBackError> {
     match deserialize_model(text, "saved text") {
         Ok(back) if back == *model => Ok(()),
-        Ok(_) => Err("it reads back to different values".into()),
-        Err(e) => Err(e.to_string()),
+        Ok(_) => Err(ReadBackError::Differs),
+        Err(e) => Err(ReadBackError::Load(e)),
     }
 }
 

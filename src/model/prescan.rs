@@ -21,11 +21,37 @@
 //! counting, so it can refuse a strange but valid file, never let a deep one through; the
 //! limits are far above what a wing model needs (its deepest node is three levels down).
 //!
-//! Each refusal is a [`PreScanError`] (in `crate::error`) naming the line and column (1-based, in characters).
+//! Each refusal is a [`PreScanError`] naming the line and column (1-based, in characters).
 
 use std::collections::HashMap;
 
-use crate::error::{PreScanError, PreScanErrorKind};
+use thiserror::Error;
+
+/// Why the pre-scan refused a text, and where (1-based line and column, in characters).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("line {line}, column {column}: {kind}")]
+pub struct PreScanError {
+    pub line: usize,
+    pub column: usize,
+    pub kind: PreScanErrorKind,
+}
+
+/// The limit of the pre-scan ([`Limits`]) a text broke.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum PreScanErrorKind {
+    /// Collections nested deeper than the limit.
+    #[error("nesting deeper than {limit} levels")]
+    TooDeep { limit: usize },
+    /// More anchors than the limit.
+    #[error("more than {limit} anchors (&name)")]
+    TooManyAnchors { limit: usize },
+    /// More aliases than the limit.
+    #[error("more than {limit} aliases (*name)")]
+    TooManyAliases { limit: usize },
+    /// The aliases stand for more text than the limit.
+    #[error("aliases stand for more than {} MiB of text (nested aliases multiply)", .limit >> 20)]
+    AliasExpansion { limit: u64 },
+}
 
 /// What the pre-scan lets through.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -22,9 +22,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
-use super::identity::FileIdentity;
-use super::load::{FileKind, Follow, MAX_FILE_BYTES, read_regular_file};
-use crate::error::{IoReason, LoadError, SaveError};
+use super::error::{IoReason, LoadError, SaveError};
+use super::identity::{FileIdentity, FileKind};
+use super::load::{Follow, MAX_FILE_BYTES, read_regular_file};
 
 /// What the caller expects to find at the path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -5,7 +5,16 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::ParseNameError;
+use thiserror::Error;
+
+/// A name that is not one of an enum's (`--case sideways`).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("unknown {what} '{got}' (expected {expected})")]
+pub struct ParseNameError {
+    pub what: &'static str,
+    pub got: String,
+    pub expected: &'static str,
+}
 
 /// The three root conditions of `docs/method.md` §"Root conditions".
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -1,12 +1,12 @@
 //! Every rule of the schema, as named checks; the first violation is returned with its field,
 //! its rule and the offending value ([`FieldError`]).
 
+use super::error::{FieldError, Rule, Value};
 use super::field::{
     AeroField, ConditionField, Field, FuselageField, PointMassField, Setting, StationField,
     SuspensionField,
 };
 use super::schema::{Aero, Model, PointMass, Station, StructuralDamping};
-use crate::error::{FieldError, Rule, Value};
 use crate::units::UnitSystem;
 
 /// Largest number of cantilever functions per field the basis supports: the functions stay

@@ -18,7 +18,7 @@ use std::collections::HashMap;
 use saphyr_parser::{Event, Parser, ScalarStyle, ScanError, Span};
 use thiserror::Error;
 
-use crate::error::PreScanError;
+use crate::model::prescan::PreScanError;
 
 pub(crate) type NodeId = usize;
 
