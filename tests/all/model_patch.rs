@@ -5,6 +5,8 @@
 
 use std::path::Path;
 
+use proptest::prelude::*;
+
 use wingmodes::Model;
 use wingmodes::model::{
     AnalysisDefaults, EditKind, Expect, Fuselage, Layout, OriginalText, PointMass, RewriteReason,
@@ -618,100 +620,169 @@ fn a_hundred_thousand_stations() {
     assert_eq!(new_only.len(), 2, "{new_only:?}");
 }
 
-/// A small deterministic generator for the random edit sequences below.
-struct Lcg(u64);
+/// One edit of a random session. Indices are reduced modulo the list's length when the edit
+/// is applied (proptest shrinks them towards 0).
+#[derive(Debug, Clone)]
+enum Step {
+    /// A beam quantity of a station (m, me, Im, EI or GJ) scaled and shifted.
+    Scale { station: usize, field: usize },
+    /// A station inserted midway after one.
+    Insert(usize),
+    /// An inner station deleted.
+    Delete(usize),
+    /// A point mass appended.
+    AddMass,
+    /// A point mass deleted.
+    RemoveMass(usize),
+    /// An analysis default set or cleared.
+    Analysis(usize),
+    /// The fuselage mass increased.
+    Fuselage,
+}
 
-impl Lcg {
-    fn next(&mut self) -> u64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        self.0 >> 33
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
+fn step() -> impl Strategy<Value = Step> {
+    prop_oneof![
+        3 => (0..64usize, 1..6usize).prop_map(|(station, field)| Step::Scale { station, field }),
+        1 => (0..64usize).prop_map(Step::Insert),
+        1 => (0..64usize).prop_map(Step::Delete),
+        1 => Just(Step::AddMass),
+        1 => (0..64usize).prop_map(Step::RemoveMass),
+        1 => (0..4usize).prop_map(Step::Analysis),
+        1 => Just(Step::Fuselage),
+    ]
+}
+
+/// Apply `step` (the `n`th of its session) to `m`; the most lines of the text it may change
+/// (removed plus added), an item of the file's lists spanning at most `item_lines` lines.
+fn apply(m: &mut Model, step: &Step, n: usize, item_lines: usize) -> usize {
+    match *step {
+        Step::Scale { station, field } => {
+            let i = station % m.stations.len();
+            let f = StationField::ALL[field];
+            let v = m.stations[i].get(f).unwrap_or(0.0);
+            m.stations[i].set(f, v * 1.25 + 0.5);
+            // its line; or, where the alignment pairs this item with an inserted or deleted
+            // neighbour, every line of that pair
+            2 * item_lines
+        }
+        Step::Insert(i) => {
+            let i = i % (m.stations.len() - 1);
+            let s = m.stations[i].lerp(&m.stations[i + 1], 0.5);
+            m.stations.insert(i + 1, s);
+            item_lines
+        }
+        Step::Delete(i) if m.stations.len() > 2 => {
+            m.stations.remove(1 + i % (m.stations.len() - 2));
+            item_lines
+        }
+        Step::AddMass => {
+            m.point_masses.push(PointMass {
+                name: format!("mass {n}"),
+                x: 0.5,
+                mass: 1.0 + n as f64,
+                me: 0.0,
+                im: 0.0,
+            });
+            // the item, and the list's key line where the list was empty or absent
+            item_lines + 2
+        }
+        Step::RemoveMass(i) if !m.point_masses.is_empty() => {
+            m.point_masses.remove(i % m.point_masses.len());
+            item_lines + 2
+        }
+        Step::Analysis(k) => {
+            let a = &mut m.analysis;
+            match k {
+                0 => a.bending_modes = a.bending_modes.map_or(Some(3), |_| None),
+                1 => a.omega_max = a.omega_max.map_or(Some(123.5), |_| None),
+                2 => a.sweep_points = Some(100 + n),
+                _ => a.case = Some(wingmodes::Case::Cantilever),
+            }
+            // the key's line, and the block's key line where the block comes or goes
+            4
+        }
+        Step::Fuselage => {
+            m.fuselage.mass += 1.0;
+            // one line, or a new block of five
+            6
+        }
+        Step::Delete(_) | Step::RemoveMass(_) => 0,
     }
 }
 
-#[test]
-fn random_edit_sessions_keep_the_layout() {
-    let mut rng = Lcg(9);
-    let mut texts: Vec<(String, String, bool)> =
-        shipped().into_iter().map(|(n, t)| (n, t, true)).collect();
-    // Deleting a block station deletes the comment inside it: no comment count there.
-    texts.push(("block".into(), BLOCK.to_string(), false));
+/// How many lines differ between two texts: removed plus added, by a longest common
+/// subsequence of lines.
+fn changed_lines(a: &str, b: &str) -> usize {
+    let a: Vec<&str> = a.lines().collect();
+    let b: Vec<&str> = b.lines().collect();
+    let mut len = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for i in (0..a.len()).rev() {
+        for j in (0..b.len()).rev() {
+            len[i][j] = if a[i] == b[j] {
+                len[i + 1][j + 1] + 1
+            } else {
+                len[i + 1][j].max(len[i][j + 1])
+            };
+        }
+    }
+    a.len() + b.len() - 2 * len[0][0]
+}
+
+/// The texts the sessions edit: the shipped models and three layouts of their own, with the
+/// most lines one list item spans and whether comments can be counted (deleting a block
+/// station deletes the comment inside it).
+fn session_texts() -> Vec<(String, String, usize, bool)> {
+    let mut texts: Vec<(String, String, usize, bool)> = shipped()
+        .into_iter()
+        .map(|(n, t)| (n, t, 1, true))
+        .collect();
+    texts.push(("block".into(), BLOCK.to_string(), 8, false));
     texts.push((
         "anchors".into(),
         "name: anchored\nsemispan: 1\nstations:\n  - &root { x: 0, m: 1, me: 0, Im: 1, EI: &ei 8.0e9, GJ: 1 }\n  - { x: 0.5, m: 1, me: 0, Im: 1, EI: *ei, GJ: 1 }\n  - { x: 1, m: 1, me: 0, Im: 1, EI: *ei, GJ: 1 }\npoint_masses:\n  - name: a\n    x: 0.5\n    mass: 1\n".into(),
+        3,
         true,
     ));
     texts.push((
         "no final line break".into(),
         "name: t\nsemispan: 1\nstations:\n  - {x: 0, m: 1, me: 0, Im: 1, EI: 1, GJ: 1}\n  - {x: 1, m: 1, me: 0, Im: 1, EI: 1, GJ: 1}".into(),
+        1,
         true,
     ));
-    for (name, text, count_comments) in texts {
-        for variant in [text.clone(), text.replace('\n', "\r\n")] {
-            let mut original = OriginalText::from(variant.as_str());
-            let mut model = parse(&variant);
-            let comments = comment_lines(&variant);
-            for step in 0..40 {
-                let mut new = model.clone();
-                for _ in 0..1 + rng.below(3) {
-                    match rng.below(9) {
-                        0..=2 => {
-                            let i = rng.below(new.stations.len());
-                            let f = StationField::ALL[1 + rng.below(5)];
-                            let v = new.stations[i].get(f).unwrap_or(0.0);
-                            new.stations[i].set(f, v * 1.25 + 0.5);
-                        }
-                        3 => {
-                            let i = rng.below(new.stations.len() - 1);
-                            let s = new.stations[i].lerp(&new.stations[i + 1], 0.5);
-                            new.stations.insert(i + 1, s);
-                        }
-                        4 if new.stations.len() > 2 => {
-                            let i = 1 + rng.below(new.stations.len() - 2);
-                            new.stations.remove(i);
-                        }
-                        5 => new.point_masses.push(PointMass {
-                            name: format!("mass {step}"),
-                            x: 0.5,
-                            mass: 1.0 + step as f64,
-                            me: 0.0,
-                            im: 0.0,
-                        }),
-                        6 if !new.point_masses.is_empty() => {
-                            let i = rng.below(new.point_masses.len());
-                            new.point_masses.remove(i);
-                        }
-                        7 => {
-                            let a = &mut new.analysis;
-                            match rng.below(4) {
-                                0 => a.bending_modes = a.bending_modes.map_or(Some(3), |_| None),
-                                1 => a.omega_max = a.omega_max.map_or(Some(123.5), |_| None),
-                                2 => a.sweep_points = Some(100 + step),
-                                _ => a.case = Some(wingmodes::Case::Cantilever),
-                            }
-                        }
-                        _ => new.fuselage.mass += 1.0,
-                    }
-                }
-                let out = save_text(Some(&original), &model, &new).unwrap();
-                assert_eq!(
-                    out.layout,
-                    Layout::Preserved,
-                    "{name} step {step}: {:?}",
-                    out.edits
-                );
-                assert_eq!(deserialize_model(&out.text, "t").unwrap(), new);
-                if count_comments {
-                    assert_eq!(comment_lines(&out.text), comments, "{name} step {step}");
-                }
-                model = new;
-                original = out.text;
+    texts
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    /// Random edit sessions (one to three edits per save, each save's text the original of
+    /// the next) keep the layout: only the edited lines change, and every saved text reads
+    /// back to the edited model.
+    #[test]
+    fn random_edit_sessions_keep_the_layout(
+        which in 0..11usize,
+        crlf in any::<bool>(),
+        session in prop::collection::vec(prop::collection::vec(step(), 1..=3), 1..30),
+    ) {
+        let texts = session_texts();
+        let (name, text, item_lines, count_comments) = &texts[which % texts.len()];
+        let text = if crlf { text.replace('\n', "\r\n") } else { text.clone() };
+        let mut original = OriginalText::from(text.as_str());
+        let mut model = parse(&text);
+        let comments = comment_lines(&text);
+        for (n, steps) in session.iter().enumerate() {
+            let mut new = model.clone();
+            let budget: usize = steps.iter().map(|s| apply(&mut new, s, n, *item_lines)).sum();
+            let out = save_text(Some(&original), &model, &new).unwrap();
+            prop_assert_eq!(&out.layout, &Layout::Preserved, "{} step {}: {:?}", name, n, out.edits);
+            prop_assert_eq!(&deserialize_model(&out.text, "t").unwrap(), &new);
+            let changed = changed_lines(&original, &out.text);
+            prop_assert!(changed <= budget, "{} step {}: {} lines changed, at most {} expected:\n{}", name, n, changed, budget, out.text.as_str());
+            if *count_comments {
+                prop_assert_eq!(comment_lines(&out.text), comments, "{} step {}", name, n);
             }
+            model = new;
+            original = out.text;
         }
     }
 }
