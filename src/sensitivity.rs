@@ -18,7 +18,7 @@ use nalgebra::DVector;
 
 use crate::assembly::{Layout, root_functionals};
 use crate::basis::Jet;
-use crate::model::{Case, Model};
+use crate::model::{Case, FuselageField, Model, PointMassField, StationField, SuspensionField};
 
 /// The Rayleigh quotient `qᵀKq / qᵀMq` of a mode from its sensitivities' energies is ω²; it is
 /// returned by [`rayleigh`] so that a test can hold it against the eigenvalue.
@@ -49,6 +49,30 @@ pub struct PointMassSensitivity {
     pub im: f64,
 }
 
+impl StationSensitivity {
+    /// The sensitivities by the schema's names of their values: m, me, Im, EI, GJ.
+    pub fn by_name(&self) -> [(&'static str, f64); 5] {
+        [
+            (StationField::M.name(), self.m),
+            (StationField::Me.name(), self.me),
+            (StationField::Im.name(), self.im),
+            (StationField::Ei.name(), self.ei),
+            (StationField::Gj.name(), self.gj),
+        ]
+    }
+}
+
+impl PointMassSensitivity {
+    /// The sensitivities by the schema's names of their values: mass, me, Im.
+    pub fn by_name(&self) -> [(&'static str, f64); 3] {
+        [
+            (PointMassField::Mass.name(), self.mass),
+            (PointMassField::Me.name(), self.me),
+            (PointMassField::Im.name(), self.im),
+        ]
+    }
+}
+
 /// Every logarithmic sensitivity `(p/ω)(∂ω/∂p)` of one mode's frequency.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Sensitivities {
@@ -65,6 +89,27 @@ pub struct Sensitivities {
 }
 
 impl Sensitivities {
+    /// The fuselage's sensitivities by the schema's names of its values: mass, pitch_inertia,
+    /// roll_inertia.
+    pub fn fuselage_by_name(&self) -> [(&'static str, f64); 3] {
+        [
+            (FuselageField::Mass.name(), self.fuselage_mass),
+            (
+                FuselageField::PitchInertia.name(),
+                self.fuselage_pitch_inertia,
+            ),
+            (
+                FuselageField::RollInertia.name(),
+                self.fuselage_roll_inertia,
+            ),
+        ]
+    }
+
+    /// The suspension's sensitivity by the schema's name of its value: stiffness.
+    pub fn suspension_by_name(&self) -> [(&'static str, f64); 1] {
+        [(SuspensionField::Stiffness.name(), self.suspension_stiffness)]
+    }
+
     /// Σ over every stiffness value (EI, GJ, spring): +½ by Euler's theorem.
     pub fn stiffness_sum(&self) -> f64 {
         self.stations.iter().map(|s| s.ei + s.gj).sum::<f64>() + self.suspension_stiffness

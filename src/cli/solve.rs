@@ -329,25 +329,28 @@ fn to_json(
 }
 
 /// The sensitivities of one mode, added to its JSON object: per station (0-based, as in
-/// messages), per point mass, the fuselage and the suspension spring.
+/// messages), per point mass, the fuselage and the suspension spring, each value under its
+/// schema name.
 fn sensitivities_json(model: &wingmodes::Model, s: &Sensitivities, v: &mut serde_json::Value) {
+    let named = |mut o: serde_json::Value, pairs: &[(&str, f64)]| {
+        for (k, x) in pairs {
+            o[*k] = json!(x);
+        }
+        o
+    };
     v["sensitivities"] = s
         .stations
         .iter()
         .enumerate()
-        .map(|(i, x)| json!({ "station": i, "m": x.m, "me": x.me, "Im": x.im, "EI": x.ei, "GJ": x.gj }))
+        .map(|(i, x)| named(json!({ "station": i }), &x.by_name()))
         .collect();
     v["point_masses"] = s
         .point_masses
         .iter()
         .zip(&model.point_masses)
-        .map(|(x, p)| json!({ "name": p.name, "mass": x.mass, "me": x.me, "Im": x.im }))
+        .map(|(x, p)| named(json!({ "name": p.name }), &x.by_name()))
         .collect();
-    v["fuselage"] = json!({
-        "mass": s.fuselage_mass,
-        "pitch_inertia": s.fuselage_pitch_inertia,
-        "roll_inertia": s.fuselage_roll_inertia,
-    });
-    v["suspension"] = json!({ "stiffness": s.suspension_stiffness });
+    v["fuselage"] = named(json!({}), &s.fuselage_by_name());
+    v["suspension"] = named(json!({}), &s.suspension_by_name());
     v["sensitivity_sums"] = json!({ "stiffness": s.stiffness_sum(), "mass": s.mass_sum() });
 }

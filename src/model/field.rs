@@ -5,6 +5,7 @@
 
 use std::fmt;
 
+use super::registry;
 use super::schema::{Model, Station, StructuralDamping};
 
 /// A quantity of a station row, in schema order: the beam's six, then the aerodynamic two.
@@ -50,18 +51,9 @@ impl StationField {
         StationField::Ea,
     ];
 
-    /// The schema name.
+    /// The schema name (the registry's key: the variants are in its order).
     pub fn name(self) -> &'static str {
-        match self {
-            StationField::X => "x",
-            StationField::M => "m",
-            StationField::Me => "me",
-            StationField::Im => "Im",
-            StationField::Ei => "EI",
-            StationField::Gj => "GJ",
-            StationField::Chord => "chord",
-            StationField::Ea => "ea",
-        }
+        registry::STATION[self as usize].key
     }
 }
 
@@ -82,13 +74,9 @@ impl PointMassField {
         PointMassField::Im,
     ];
 
+    /// The schema name (the registry's key: the variants are in its order, after `name`).
     pub fn name(self) -> &'static str {
-        match self {
-            PointMassField::X => "x",
-            PointMassField::Mass => "mass",
-            PointMassField::Me => "me",
-            PointMassField::Im => "Im",
-        }
+        registry::POINT_MASS[1 + self as usize].key
     }
 }
 
@@ -109,13 +97,9 @@ impl FuselageField {
         FuselageField::RollInertia,
     ];
 
+    /// The schema name (the registry's key: the variants are in its order).
     pub fn name(self) -> &'static str {
-        match self {
-            FuselageField::Mass => "mass",
-            FuselageField::E => "e",
-            FuselageField::PitchInertia => "pitch_inertia",
-            FuselageField::RollInertia => "roll_inertia",
-        }
+        registry::FUSELAGE[self as usize].key
     }
 }
 
@@ -129,11 +113,9 @@ pub enum SuspensionField {
 impl SuspensionField {
     pub const ALL: [SuspensionField; 2] = [SuspensionField::Stiffness, SuspensionField::E];
 
+    /// The schema name (the registry's key: the variants are in its order).
     pub fn name(self) -> &'static str {
-        match self {
-            SuspensionField::Stiffness => "stiffness",
-            SuspensionField::E => "e",
-        }
+        registry::SUSPENSION[self as usize].key
     }
 }
 
@@ -154,13 +136,10 @@ impl Setting {
         Setting::SweepPoints,
     ];
 
+    /// The schema name (the registry's key: the variants are in its order, after the three
+    /// names of enums).
     pub fn name(self) -> &'static str {
-        match self {
-            Setting::BendingModes => "bending_modes",
-            Setting::TorsionModes => "torsion_modes",
-            Setting::OmegaMax => "omega_max",
-            Setting::SweepPoints => "sweep_points",
-        }
+        registry::ANALYSIS[3 + self as usize].key
     }
 }
 
@@ -179,12 +158,9 @@ impl ConditionField {
         ConditionField::SpeedOfSound,
     ];
 
+    /// The schema name (the registry's key: the variants are in its order).
     pub fn name(self) -> &'static str {
-        match self {
-            ConditionField::Altitude => "altitude",
-            ConditionField::Density => "density",
-            ConditionField::SpeedOfSound => "speed_of_sound",
-        }
+        registry::CONDITION[self as usize].key
     }
 }
 
@@ -217,18 +193,20 @@ impl AeroField {
         AeroField::SpeedOfSound,
     ];
 
-    /// The schema key (of the list, for an entry of one).
+    /// The schema key (of the list, for an entry of one), from the registry: the single
+    /// settings are [`AeroField::ALL`], in its order.
     pub fn name(self) -> &'static str {
-        match self {
-            AeroField::Density => "density",
-            AeroField::SpeedMax => "speed_max",
-            AeroField::SpeedPoints => "speed_points",
-            AeroField::LiftSlope => "lift_slope",
-            AeroField::Modes => "modes",
-            AeroField::StructuralDamping | AeroField::ModeDamping(_) => "structural_damping",
-            AeroField::SpeedOfSound => "speed_of_sound",
-            AeroField::Condition(..) => "conditions",
-        }
+        let i = match self {
+            AeroField::Density => 0,
+            AeroField::SpeedMax => 1,
+            AeroField::SpeedPoints => 2,
+            AeroField::LiftSlope => 3,
+            AeroField::Modes => 4,
+            AeroField::StructuralDamping | AeroField::ModeDamping(_) => 5,
+            AeroField::SpeedOfSound => 6,
+            AeroField::Condition(..) => return registry::CONDITIONS,
+        };
+        registry::AERO[i].key
     }
 
     /// Whether the quantity is a count (a whole number) rather than a real.

@@ -2,9 +2,12 @@
 //! kind, whether the file may leave it out, and how to read and write it on the model.
 //!
 //! Everything that walks the schema key by key goes through these tables: the patcher
-//! (`patch.rs`), the comparison of two models ([`super::changes`]) and the full writer
-//! ([`Model::to_yaml`]). A key added here is patched, compared and written everywhere; a test
-//! below edits every key of every shipped model alone and checks all three.
+//! (`patch.rs`), the comparison of two models ([`super::changes`], which the workbench's
+//! recovery view shows) and the full writer ([`Model::to_yaml`]). The field paths of
+//! `field.rs` take their names from them, and through those the sensitivities' names
+//! (`crate::sensitivity`, the command line's JSON). A key added here is patched, compared and
+//! written everywhere; the tests edit every key of every shipped model alone and check all
+//! three, and check that serde's keys of the schema types are the tables' keys.
 
 use std::str::FromStr;
 

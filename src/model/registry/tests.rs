@@ -274,6 +274,26 @@ fn the_field_paths_name_registry_keys() {
     for s in Setting::ALL {
         assert!(keys(ANALYSIS).contains(&s.name()), "{s:?}");
     }
+    // The names the field paths index out of the tables, spelled out once more here so that
+    // a table reordered under them fails.
+    let names: Vec<&str> = PointMassField::ALL.iter().map(|f| f.name()).collect();
+    assert_eq!(names, ["x", "mass", "me", "Im"]);
+    let names: Vec<&str> = Setting::ALL.iter().map(|f| f.name()).collect();
+    assert_eq!(
+        names,
+        [
+            "bending_modes",
+            "torsion_modes",
+            "omega_max",
+            "sweep_points"
+        ]
+    );
+    assert_eq!(station, ["x", "m", "me", "Im", "EI", "GJ", "chord", "ea"]);
+    assert_eq!(AeroField::ModeDamping(1).name(), "structural_damping");
+    assert_eq!(
+        AeroField::Condition(0, ConditionField::Density).name(),
+        "conditions"
+    );
     // The top-level scalars come first, in order, among the top-level keys.
     assert_eq!(keys(TOP), TOP_KEYS[..TOP.len()]);
 }
