@@ -205,4 +205,56 @@ mod tests {
         assert_eq!(ops.len(), 501);
         assert_eq!(ops[500], Op::Insert(500, PlaceKey::After(499)));
     }
+
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Any two lists: the operations account for every item once, the items they leave
+        /// alone are equal and in order on both sides, and a modification pairs two items
+        /// that differ.
+        #[test]
+        fn the_operations_account_for_every_item(
+            old in prop::collection::vec(0..4u8, 0..40),
+            new in prop::collection::vec(0..4u8, 0..40),
+        ) {
+            let ops = align(&old, &new);
+            let mut old_used = vec![false; old.len()];
+            let mut new_used = vec![false; new.len()];
+            let mut pairs = Vec::new();
+            for op in &ops {
+                match *op {
+                    Op::Modify(o, n) => {
+                        prop_assert!(!old_used[o] && !new_used[n]);
+                        prop_assert_ne!(old[o], new[n]);
+                        old_used[o] = true;
+                        new_used[n] = true;
+                        pairs.push((o, n));
+                    }
+                    Op::Delete(o) => {
+                        prop_assert!(!old_used[o]);
+                        old_used[o] = true;
+                    }
+                    Op::Insert(n, place) => {
+                        prop_assert!(!new_used[n]);
+                        new_used[n] = true;
+                        match place {
+                            PlaceKey::After(o) => prop_assert!(o < old.len()),
+                            PlaceKey::Before(o) => prop_assert_eq!(o, 0),
+                            PlaceKey::Empty => prop_assert!(old.is_empty()),
+                        }
+                    }
+                }
+            }
+            let kept_old: Vec<usize> = (0..old.len()).filter(|&i| !old_used[i]).collect();
+            let kept_new: Vec<usize> = (0..new.len()).filter(|&i| !new_used[i]).collect();
+            prop_assert_eq!(kept_old.len(), kept_new.len());
+            for (&o, &n) in kept_old.iter().zip(&kept_new) {
+                prop_assert_eq!(old[o], new[n]);
+                pairs.push((o, n));
+            }
+            // Kept and modified items keep their order on both sides.
+            pairs.sort_unstable();
+            prop_assert!(pairs.windows(2).all(|w| w[0].1 < w[1].1), "{:?}", pairs);
+        }
+    }
 }
