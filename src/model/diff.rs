@@ -3,6 +3,7 @@
 
 use std::fmt;
 
+use super::registry::block::{AERO, ANALYSIS, FUSELAGE, POINT_MASSES, STATIONS, SUSPENSION};
 use super::registry::{self, FieldSpec};
 use super::schema::{Condition, Model};
 use super::yaml::align::{Op, align};
@@ -119,36 +120,36 @@ impl Diff {
 pub fn changes(old: &Model, new: &Model) -> Vec<Change> {
     let mut d = Diff { out: Vec::new() };
     d.block("", registry::TOP, Some(old), Some(new));
-    d.list("stations", &old.stations, &new.stations, registry::STATION);
+    d.list(STATIONS, &old.stations, &new.stations, registry::STATION);
     d.block(
-        "fuselage",
+        FUSELAGE,
         registry::FUSELAGE,
         Some(&old.fuselage),
         Some(&new.fuselage),
     );
     d.list(
-        "point_masses",
+        POINT_MASSES,
         &old.point_masses,
         &new.point_masses,
         registry::POINT_MASS,
     );
     d.block(
-        "suspension",
+        SUSPENSION,
         registry::SUSPENSION,
         Some(&old.suspension),
         Some(&new.suspension),
     );
     d.block(
-        "analysis",
+        ANALYSIS,
         registry::ANALYSIS,
         Some(&old.analysis),
         Some(&new.analysis),
     );
     let (a, b) = (old.aero.as_ref(), new.aero.as_ref());
-    d.block("aero", registry::AERO, a, b);
+    d.block(AERO, registry::AERO, a, b);
     let none: Vec<Condition> = Vec::new();
     d.list(
-        &format!("aero.{}", registry::CONDITIONS),
+        &format!("{AERO}.{}", registry::CONDITIONS),
         a.map_or(&none, |x| &x.conditions),
         b.map_or(&none, |x| &x.conditions),
         registry::CONDITION,

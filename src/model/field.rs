@@ -6,6 +6,7 @@
 use std::fmt;
 
 use super::registry;
+use super::registry::block::{AERO, ANALYSIS, FUSELAGE, POINT_MASSES, STATIONS, SUSPENSION};
 use super::schema::{Model, Station, StructuralDamping};
 
 /// A quantity of a station row, in schema order: the beam's six, then the aerodynamic two.
@@ -254,13 +255,13 @@ impl fmt::Display for Field {
         match *self {
             Field::Semispan => f.write_str("semispan"),
             Field::SweepDeg => f.write_str("sweep_deg"),
-            Field::Stations => f.write_str("stations"),
-            Field::Station(i, s) => write!(f, "stations[{i}].{}", s.name()),
-            Field::PointMass(i, p) => write!(f, "point_masses[{i}].{}", p.name()),
-            Field::Fuselage(q) => write!(f, "fuselage.{}", q.name()),
-            Field::Suspension(q) => write!(f, "suspension.{}", q.name()),
-            Field::Analysis(s) => write!(f, "analysis.{}", s.name()),
-            Field::Aero(q) => write!(f, "aero.{q}"),
+            Field::Stations => f.write_str(STATIONS),
+            Field::Station(i, s) => write!(f, "{STATIONS}[{i}].{}", s.name()),
+            Field::PointMass(i, p) => write!(f, "{POINT_MASSES}[{i}].{}", p.name()),
+            Field::Fuselage(q) => write!(f, "{FUSELAGE}.{}", q.name()),
+            Field::Suspension(q) => write!(f, "{SUSPENSION}.{}", q.name()),
+            Field::Analysis(s) => write!(f, "{ANALYSIS}.{}", s.name()),
+            Field::Aero(q) => write!(f, "{AERO}.{q}"),
             Field::Setting(s) => f.write_str(s.name()),
         }
     }

@@ -20,6 +20,7 @@ use super::error::{IoReason, LoadError, LoadProblem};
 use super::field::{AeroField, Field};
 use super::identity::{FileIdentity, FileKind};
 use super::prescan::{Limits, prescan};
+use super::registry::block::{AERO, ANALYSIS, FUSELAGE, POINT_MASSES, STATIONS, SUSPENSION};
 use super::schema::Model;
 use super::yaml::locate::{Kind, NodeId, locate};
 use super::yaml::{OriginalText, num};
@@ -373,15 +374,15 @@ fn field_position(text: &str, field: Field) -> Option<(usize, usize)> {
     let path: (&str, Option<usize>, Option<&str>) = match field {
         Field::Semispan => ("semispan", None, None),
         Field::SweepDeg => ("sweep_deg", None, None),
-        Field::Stations => ("stations", None, None),
-        Field::Station(i, q) => ("stations", Some(i), Some(q.name())),
-        Field::PointMass(i, q) => ("point_masses", Some(i), Some(q.name())),
-        Field::Fuselage(q) => ("fuselage", None, Some(q.name())),
-        Field::Suspension(q) => ("suspension", None, Some(q.name())),
-        Field::Analysis(q) | Field::Setting(q) => ("analysis", None, Some(q.name())),
+        Field::Stations => (STATIONS, None, None),
+        Field::Station(i, q) => (STATIONS, Some(i), Some(q.name())),
+        Field::PointMass(i, q) => (POINT_MASSES, Some(i), Some(q.name())),
+        Field::Fuselage(q) => (FUSELAGE, None, Some(q.name())),
+        Field::Suspension(q) => (SUSPENSION, None, Some(q.name())),
+        Field::Analysis(q) | Field::Setting(q) => (ANALYSIS, None, Some(q.name())),
         Field::Aero(q) => {
             // A list's entry: the item, or the key of the item.
-            let aero = get(root, "aero")?;
+            let aero = get(root, AERO)?;
             let list = get(aero, q.name());
             let node = match (q, list) {
                 (AeroField::ModeDamping(i), Some(l)) => item(l, i).unwrap_or(l),

@@ -52,7 +52,8 @@ use std::fmt;
 
 use super::error::{ReadBackError, SaveTextError};
 use super::load::deserialize_model;
-use super::registry::{self, FieldSpec, TOP_KEYS};
+use super::registry::block::{AERO, ANALYSIS, FUSELAGE, POINT_MASSES, STATIONS, SUSPENSION};
+use super::registry::{self, CONDITIONS, FieldSpec, TOP_KEYS};
 use super::schema::{Aero, AnalysisDefaults, Condition, Fuselage, Model, PointMass, Suspension};
 use super::yaml::align::{Op, PlaceKey, align};
 use super::yaml::edit::{Editor, FieldChanges, ItemFields, Place, Plan, unsupported};
@@ -235,7 +236,7 @@ impl Planner<'_> {
     /// The file's indentation step: how far a nested block is indented.
     fn indent_unit(&self) -> usize {
         let root = self.root_col();
-        for key in ["fuselage", "analysis", "suspension"] {
+        for key in [FUSELAGE, ANALYSIS, SUSPENSION] {
             if let Some((_, e)) = self.ed.entry(self.ed.tree.root, key)
                 && !self.ed.is_flow(e.value())
                 && let Some(first) = self.ed.entries(e.value()).and_then(|es| es.first())
@@ -252,7 +253,7 @@ impl Planner<'_> {
     /// How far the `-` of a top-level list is indented, relative to the top-level keys.
     fn dash_indent(&self) -> usize {
         let root = self.root_col();
-        for key in ["stations", "point_masses"] {
+        for key in [STATIONS, POINT_MASSES] {
             if let Some((_, e)) = self.ed.entry(self.ed.tree.root, key)
                 && !self.ed.is_flow(e.value())
                 && self.ed.items(e.value()).is_some_and(|i| !i.is_empty())
@@ -317,15 +318,15 @@ impl Planner<'_> {
                 self.top_scalar(spec.key, o, n)?;
             }
         }
-        match self.top_value("stations")? {
+        match self.top_value(STATIONS)? {
             Some(seq) => self.list(
                 seq,
-                "stations",
+                STATIONS,
                 &old.stations,
                 &new.stations,
                 registry::STATION,
             )?,
-            None => return unsupported("stations", Obstacle::Missing),
+            None => return unsupported(STATIONS, Obstacle::Missing),
         }
         self.fuselage(&old.fuselage, &new.fuselage)?;
         self.point_masses(&old.point_masses, &new.point_masses)?;
@@ -354,25 +355,25 @@ impl Planner<'_> {
         if old == new {
             return Ok(());
         }
-        let existing = self.top_value("aero")?;
+        let existing = self.top_value(AERO)?;
         let Some(new) = new else {
-            return self.remove_top("aero");
+            return self.remove_top(AERO);
         };
         match (existing, old) {
             (Some(map), Some(old)) => {
                 let fields = field_changes(registry::AERO, old, new);
-                self.ed.map_fields(map, "aero", &fields)?;
+                self.ed.map_fields(map, AERO, &fields)?;
                 self.conditions(map, &old.conditions, &new.conditions)
             }
-            (Some(_), None) => unsupported("aero", Obstacle::TextAndModelDisagree),
+            (Some(_), None) => unsupported(AERO, Obstacle::TextAndModelDisagree),
             (None, _) => {
                 let mut body = self.fresh_block(registry::AERO, new);
                 if !new.conditions.is_empty() {
                     let list = fresh_conditions(&new.conditions);
-                    let pair = [(registry::CONDITIONS, list)];
+                    let pair = [(CONDITIONS, list)];
                     body.push_str(&block_entries(&self.block_indent(), self.ed.nl, pair));
                 }
-                self.add_top("aero", body)
+                self.add_top(AERO, body)
             }
         }
     }
@@ -382,8 +383,8 @@ impl Planner<'_> {
         if old == new {
             return Ok(());
         }
-        let path = "aero.conditions";
-        match self.ed.entry(map, registry::CONDITIONS) {
+        let path = &format!("{AERO}.{CONDITIONS}");
+        match self.ed.entry(map, CONDITIONS) {
             Some((i, _)) if new.is_empty() => self.ed.remove_entry(map, i, path),
             Some((_, e)) => {
                 let seq = e.value();
@@ -394,7 +395,7 @@ impl Planner<'_> {
             }
             None => {
                 let list = fresh_conditions(new);
-                self.ed.add_entry(map, registry::CONDITIONS, &list, path)
+                self.ed.add_entry(map, CONDITIONS, &list, path)
             }
         }
     }
@@ -403,14 +404,14 @@ impl Planner<'_> {
         if old == new {
             return Ok(());
         }
-        match self.top_value("fuselage")? {
+        match self.top_value(FUSELAGE)? {
             Some(map) => {
                 let fields = field_changes(registry::FUSELAGE, old, new);
-                self.ed.map_fields(map, "fuselage", &fields)
+                self.ed.map_fields(map, FUSELAGE, &fields)
             }
             None => {
                 let body = self.fresh_block(registry::FUSELAGE, new);
-                self.add_top("fuselage", body)
+                self.add_top(FUSELAGE, body)
             }
         }
     }
@@ -419,14 +420,14 @@ impl Planner<'_> {
         if old == new {
             return Ok(());
         }
-        match self.top_value("suspension")? {
+        match self.top_value(SUSPENSION)? {
             Some(map) => {
                 let fields = field_changes(registry::SUSPENSION, old, new);
-                self.ed.map_fields(map, "suspension", &fields)
+                self.ed.map_fields(map, SUSPENSION, &fields)
             }
             None => {
                 let body = fresh_item(registry::SUSPENSION, new);
-                self.add_top("suspension", format!(" {body}"))
+                self.add_top(SUSPENSION, format!(" {body}"))
             }
         }
     }
@@ -435,18 +436,18 @@ impl Planner<'_> {
         if old == new {
             return Ok(());
         }
-        let existing = self.top_value("analysis")?;
+        let existing = self.top_value(ANALYSIS)?;
         if new.is_empty() {
-            return self.remove_top("analysis");
+            return self.remove_top(ANALYSIS);
         }
         match existing {
             Some(map) => {
                 let fields = field_changes(registry::ANALYSIS, old, new);
-                self.ed.map_fields(map, "analysis", &fields)
+                self.ed.map_fields(map, ANALYSIS, &fields)
             }
             None => {
                 let body = self.fresh_block(registry::ANALYSIS, new);
-                self.add_top("analysis", body)
+                self.add_top(ANALYSIS, body)
             }
         }
     }
@@ -455,7 +456,7 @@ impl Planner<'_> {
         if old == new {
             return Ok(());
         }
-        let path = "point_masses";
+        let path = POINT_MASSES;
         let items: Vec<String> = new
             .iter()
             .map(|p| fresh_item(registry::POINT_MASS, p))

@@ -73,6 +73,22 @@ impl<T> FieldSpec<T> {
     }
 }
 
+/// The keys of the top level's lists and blocks.
+pub(crate) mod block {
+    /// The station table.
+    pub const STATIONS: &str = "stations";
+    /// The half fuselage ([`super::FUSELAGE`]).
+    pub const FUSELAGE: &str = "fuselage";
+    /// The point masses ([`super::POINT_MASS`]).
+    pub const POINT_MASSES: &str = "point_masses";
+    /// The suspension spring ([`super::SUSPENSION`]).
+    pub const SUSPENSION: &str = "suspension";
+    /// The analysis defaults ([`super::ANALYSIS`]).
+    pub const ANALYSIS: &str = "analysis";
+    /// The aerodynamic data ([`super::AERO`]).
+    pub const AERO: &str = "aero";
+}
+
 /// The top-level keys in the order the schema (and [`Model::to_yaml`]) has them: the scalars
 /// of [`TOP`], then the lists and blocks.
 pub(crate) const TOP_KEYS: [&str; 10] = [
@@ -80,12 +96,12 @@ pub(crate) const TOP_KEYS: [&str; 10] = [
     "units",
     "semispan",
     "sweep_deg",
-    "stations",
-    "fuselage",
-    "point_masses",
-    "suspension",
-    "analysis",
-    "aero",
+    block::STATIONS,
+    block::FUSELAGE,
+    block::POINT_MASSES,
+    block::SUSPENSION,
+    block::ANALYSIS,
+    block::AERO,
 ];
 
 fn num(slot: &mut f64, v: Option<Value>) -> bool {

@@ -3,6 +3,7 @@
 //! long station table would become unreadable) and whose errors would have nowhere to go:
 //! every value here is a number, a name of an enum or a string, so writing cannot fail.
 
+use super::registry::block::{AERO, ANALYSIS, FUSELAGE, POINT_MASSES, STATIONS, SUSPENSION};
 use super::registry::{self, FieldSpec};
 use super::schema::Model;
 use super::yaml::write::flow_map;
@@ -44,26 +45,26 @@ impl Model {
         for (k, v) in written(registry::TOP, self) {
             out.push_str(&format!("{k}: {v}\n"));
         }
-        out.push_str("stations:\n");
+        out.push_str(&format!("{STATIONS}:\n"));
         list(&mut out, "  ", registry::STATION, &self.stations);
         if !self.fuselage.is_zero() {
-            out.push_str("fuselage:\n");
+            out.push_str(&format!("{FUSELAGE}:\n"));
             block(&mut out, "  ", registry::FUSELAGE, &self.fuselage);
         }
         if !self.point_masses.is_empty() {
-            out.push_str("point_masses:\n");
+            out.push_str(&format!("{POINT_MASSES}:\n"));
             list(&mut out, "  ", registry::POINT_MASS, &self.point_masses);
         }
         if !self.suspension.is_zero() {
             let map = flow_map(written(registry::SUSPENSION, &self.suspension));
-            out.push_str(&format!("suspension: {map}\n"));
+            out.push_str(&format!("{SUSPENSION}: {map}\n"));
         }
         if !self.analysis.is_empty() {
-            out.push_str("analysis:\n");
+            out.push_str(&format!("{ANALYSIS}:\n"));
             block(&mut out, "  ", registry::ANALYSIS, &self.analysis);
         }
         if let Some(a) = &self.aero {
-            out.push_str("aero:\n");
+            out.push_str(&format!("{AERO}:\n"));
             block(&mut out, "  ", registry::AERO, a);
             if !a.conditions.is_empty() {
                 out.push_str(&format!("  {}:\n", registry::CONDITIONS));
