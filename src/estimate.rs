@@ -12,6 +12,7 @@
 //! upper bounds, and the true frequencies ascend).
 
 use crate::error::FemError;
+use crate::mac::MassGrid;
 use crate::model::{Case, Coupling, Model};
 use crate::reference::{self, Reference};
 use crate::solver::Solution;
@@ -21,9 +22,6 @@ use crate::solver::Solution;
 pub const REFERENCE_MODES: usize = 24;
 /// Shapes that agree less than this (modal assurance criterion) do not pair.
 pub const MAC_THRESHOLD: f64 = 0.9;
-/// Equally spaced stations of the grid the shapes are compared on (the point masses' stations
-/// are added to it).
-pub const MAC_GRID: usize = 101;
 
 /// How a Ritz mode was paired with the reference.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -119,89 +117,12 @@ pub fn estimate_first(
     Ok(against(model, solution, &r, asked))
 }
 
-/// The stations the shapes are compared on, and the distributed-mass weights there
-/// (trapezoidal, with `m`, `me`, `Im` interpolated), plus the point masses'.
-struct Grid {
-    x: Vec<f64>,
-    /// Per station: `(m, me, Im) × weight` for the wing.
-    wing: Vec<[f64; 3]>,
-    /// Per point mass: its index in `x` and `(mass, me, Im)`.
-    points: Vec<(usize, [f64; 3])>,
-}
-
-impl Grid {
-    fn new(model: &Model) -> Grid {
-        let mut x: Vec<f64> = (0..MAC_GRID)
-            .map(|i| i as f64 / (MAC_GRID - 1) as f64)
-            .chain(model.point_masses.iter().map(|p| p.x))
-            .chain(model.stations.iter().map(|s| s.x))
-            .collect();
-        x.sort_by(f64::total_cmp);
-        x.dedup();
-        let props = |xi: f64| -> [f64; 3] {
-            let st = &model.stations;
-            let k = st
-                .windows(2)
-                .position(|w| w[0].x <= xi && xi <= w[1].x && w[1].x > w[0].x)
-                .unwrap_or(0);
-            let (a, b) = (&st[k], &st[k + 1]);
-            let t = if b.x > a.x {
-                ((xi - a.x) / (b.x - a.x)).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let s = a.lerp(b, t);
-            [s.m, s.me, s.im]
-        };
-        let n = x.len();
-        let wing = (0..n)
-            .map(|i| {
-                let left = if i > 0 { x[i] - x[i - 1] } else { 0.0 };
-                let right = if i + 1 < n { x[i + 1] - x[i] } else { 0.0 };
-                let w = 0.5 * (left + right) * model.semispan;
-                props(x[i]).map(|v| v * w)
-            })
-            .collect();
-        let points = model
-            .point_masses
-            .iter()
-            .filter_map(|p| {
-                let i = x.iter().position(|&v| v == p.x)?;
-                Some((i, [p.mass, p.me, p.im]))
-            })
-            .collect();
-        Grid { x, wing, points }
-    }
-
-    /// The mass-weighted inner product of two shapes sampled on the grid.
-    fn dot(&self, a: (&[f64], &[f64]), b: (&[f64], &[f64])) -> f64 {
-        let form = |w: &[f64; 3], i: usize| {
-            w[0] * a.0[i] * b.0[i]
-                + w[1] * (a.0[i] * b.1[i] + a.1[i] * b.0[i])
-                + w[2] * a.1[i] * b.1[i]
-        };
-        let wing: f64 = self.wing.iter().enumerate().map(|(i, w)| form(w, i)).sum();
-        let points: f64 = self.points.iter().map(|(i, w)| form(w, *i)).sum();
-        wing + points
-    }
-
-    /// The modal assurance criterion of two shapes: `(aᵀWb)² / ((aᵀWa)(bᵀWb))`.
-    fn mac(&self, a: (&[f64], &[f64]), b: (&[f64], &[f64])) -> f64 {
-        let (ab, aa, bb) = (self.dot(a, b), self.dot(a, a), self.dot(b, b));
-        if aa > 0.0 && bb > 0.0 && (ab * ab).is_finite() {
-            (ab * ab / (aa * bb)).min(1.0)
-        } else {
-            0.0
-        }
-    }
-}
-
 /// The modal assurance criterion between mode `i` of the solution and elastic mode `k` of the
-/// reference, on the grid of [`MAC_GRID`] stations and the point masses, mass-weighted.
+/// reference, on the comparison grid of [`crate::mac::MassGrid`], mass-weighted.
 pub fn mac(model: &Model, solution: &Solution, i: usize, r: &Reference, k: usize) -> f64 {
-    let grid = Grid::new(model);
-    let s = solution.shape_at(i, &grid.x);
-    match r.shape(k, &grid.x) {
+    let grid = MassGrid::of(model);
+    let s = solution.shape_at(i, grid.x());
+    match r.shape(k, grid.x()) {
         Ok(f) => grid.mac((&s.y, &s.phi), (&f.y, &f.phi)),
         Err(_) => 0.0,
     }
@@ -224,7 +145,7 @@ pub fn against(model: &Model, solution: &Solution, r: &Reference, asked: usize) 
         });
         return out;
     }
-    let grid = Grid::new(model);
+    let grid = MassGrid::of(model);
     let elastic: Vec<usize> = (0..modes.len()).filter(|&i| !modes[i].rigid).collect();
     let computed = r.omega.len();
     let asked = asked.min(elastic.len());
@@ -233,9 +154,9 @@ pub fn against(model: &Model, solution: &Solution, r: &Reference, asked: usize) 
         let w = modes[i].omega;
         let pos = |j: usize| (w - r.omega[j]).abs() / r.omega[j] + r.uncertainty[j];
         let est = if k < computed {
-            let s = solution.shape_at(i, &grid.x);
+            let s = solution.shape_at(i, grid.x());
             let mac = r
-                .shape(k, &grid.x)
+                .shape(k, grid.x())
                 .map_or(0.0, |f| grid.mac((&s.y, &s.phi), (&f.y, &f.phi)));
             if mac >= MAC_THRESHOLD {
                 ModeEstimate {

@@ -84,6 +84,7 @@ pub mod estimate;
 pub mod exact;
 pub mod flutter;
 pub mod linalg;
+pub mod mac;
 pub mod mass;
 pub mod model;
 pub mod nastran;

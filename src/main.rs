@@ -11,7 +11,7 @@ use wingmodes::determinant::Method;
 use wingmodes::model::BasisKind;
 use wingmodes::{Case, Coupling};
 
-/// The exit statuses, for `--help` (the README has the same table).
+/// The exit statuses, for `--help` (`docs/cli.md` has the same table).
 const EXIT_CODES: &str = "\
 Exit status:
   0    success (also when the reader of the output goes away early, as with | head)

@@ -1,8 +1,7 @@
 //! Mode tracking: which mode of a new solution is which mode of a baseline
 //! (`docs/method.md` §"Mode tracking").
 //!
-//! Every mode is sampled on a fixed grid of ξ (the baseline's: equally spaced points plus the
-//! baseline's point masses) together with its root motion `(h, θ, Φ)`, and two modes are compared
+//! Every mode is sampled on a fixed grid of ξ (the baseline's [`crate::mac::MassGrid`]) together with its root motion `(h, θ, Φ)`, and two modes are compared
 //! by the modal assurance criterion in the *baseline's* kinetic-energy inner product: the
 //! distributed `m`, `me`, `Im` (trapezoidal on the grid), the point masses at their stations
 //! and the fuselage through the root motion. That makes the comparison independent of the
@@ -17,11 +16,9 @@ use nalgebra::DMatrix;
 
 use crate::assembly::root_functionals;
 use crate::basis::{Basis, Jet};
+use crate::mac::{MassGrid as Grid, mac_of};
 use crate::model::{Case, Coupling, Model};
 use crate::solver::Solution;
-
-/// Equally spaced points of the comparison grid, root and tip included.
-pub const GRID_POINTS: usize = 101;
 
 /// A pair whose MAC is not above this is no match. The baseline's modes are orthogonal in its
 /// mass, so by Bessel's inequality the MACs of one mode with all of them sum to at most 1
@@ -32,97 +29,6 @@ pub const MIN_MAC: f64 = 0.5;
 
 /// Below this MAC a match is shown with its MAC (the shapes changed noticeably).
 pub const SHOW_MAC_BELOW: f64 = 0.9;
-
-/// The comparison grid and the baseline's kinetic-energy weights on it.
-#[derive(Debug, Clone)]
-pub struct Grid {
-    /// ξ of the samples.
-    x: Vec<f64>,
-    /// Per grid point: the weights of `y²`, `2yφ`, `φ²`: the wing's `(m, me, Im)` × the
-    /// trapezoidal weight × L, plus the point masses at their points.
-    w: [Vec<f64>; 3],
-    /// The fuselage: `(mass, mass·e, pitch inertia, roll inertia)`, acting on `(h, θ, Φ)`.
-    fuselage: [f64; 4],
-}
-
-impl Grid {
-    /// The grid and weights of a (validated) model.
-    pub fn of(model: &Model) -> Grid {
-        let mut x: Vec<f64> = (0..GRID_POINTS)
-            .map(|i| i as f64 / (GRID_POINTS - 1) as f64)
-            .chain(model.point_masses.iter().map(|p| p.x))
-            .collect();
-        x.sort_by(f64::total_cmp);
-        x.dedup();
-        let st = &model.stations;
-        let props = |xi: f64| -> [f64; 3] {
-            // The interval holding ξ (binary search; a step's two rows share an x).
-            let k = st
-                .partition_point(|s| s.x <= xi)
-                .saturating_sub(1)
-                .min(st.len() - 2);
-            let (a, b) = (&st[k], &st[k + 1]);
-            let t = if b.x > a.x {
-                ((xi - a.x) / (b.x - a.x)).clamp(0.0, 1.0)
-            } else {
-                1.0
-            };
-            let s = a.lerp(b, t);
-            [s.m, s.me, s.im]
-        };
-        let n = x.len();
-        let mut w = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
-        for i in 0..n {
-            let left = if i > 0 { x[i] - x[i - 1] } else { 0.0 };
-            let right = if i + 1 < n { x[i + 1] - x[i] } else { 0.0 };
-            let h = 0.5 * (left + right) * model.semispan;
-            for (k, v) in props(x[i]).into_iter().enumerate() {
-                w[k][i] = v * h;
-            }
-        }
-        for p in &model.point_masses {
-            if let Some(i) = x.iter().position(|&v| v == p.x) {
-                w[0][i] += p.mass;
-                w[1][i] += p.me;
-                w[2][i] += p.im;
-            }
-        }
-        let f = &model.fuselage;
-        Grid {
-            x,
-            w,
-            fuselage: [f.mass, f.mass * f.e, f.pitch_inertia, f.roll_inertia],
-        }
-    }
-
-    /// The ξ of the samples.
-    pub fn x(&self) -> &[f64] {
-        &self.x
-    }
-
-    /// `W S` for samples `S` (columns `[y; φ; h, θ, Φ]`, see [`Samples`]): the kinetic-energy
-    /// form applied to each, O(grid) per mode.
-    fn apply(&self, s: &DMatrix<f64>) -> DMatrix<f64> {
-        let g = self.x.len();
-        let [wm, wme, wim] = &self.w;
-        let [mf, mfe, ip, ir] = self.fuselage;
-        let mut out = DMatrix::zeros(s.nrows(), s.ncols());
-        for k in 0..s.ncols() {
-            let c = s.column(k);
-            let mut o = out.column_mut(k);
-            for i in 0..g {
-                let (y, p) = (c[i], c[g + i]);
-                o[i] = wm[i] * y + wme[i] * p;
-                o[g + i] = wme[i] * y + wim[i] * p;
-            }
-            let (h, t, r) = (c[2 * g], c[2 * g + 1], c[2 * g + 2]);
-            o[2 * g] = mf * h + mfe * t;
-            o[2 * g + 1] = mfe * h + ip * t;
-            o[2 * g + 2] = ir * r;
-        }
-        out
-    }
-}
 
 /// The modes of a solution sampled on a grid: one column per mode, `[y(ξ_0..); φ(ξ_0..); h, θ,
 /// Φ]` (deflection, twist, and the fuselage's heave, pitch and roll at the root).
@@ -361,14 +267,7 @@ impl Baseline {
         let norms: Vec<f64> = (0..now.ncols())
             .map(|k| now.column(k).dot(&wnow.column(k)))
             .collect();
-        let mac = |i: usize, j: usize| {
-            let (ab, aa, bb) = (cross[(i, j)], norms[i], self.norms[j]);
-            if aa > 0.0 && bb > 0.0 && (ab * ab).is_finite() {
-                (ab * ab / (aa * bb)).min(1.0)
-            } else {
-                0.0
-            }
-        };
+        let mac = |i: usize, j: usize| mac_of(cross[(i, j)], norms[i], self.norms[j]);
         let modes = sol.modes();
         let mut out: Vec<Tracked> = modes
             .iter()

@@ -159,7 +159,7 @@ pub struct KCheck {
 
 /// Everything a flutter analysis of one solved model gives, owned (it can be sent to another
 /// thread and kept), and serializable: `serde_json::to_value` of it is the JSON of
-/// `wingmodes flutter --json` (the README lists the keys).
+/// `wingmodes flutter --json` (`docs/cli.md` lists the keys).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FlutterAnalysis {
     /// The model's name and units label.
@@ -274,7 +274,7 @@ pub fn error_estimate(
 /// case analysed): p-k over the model's speed sweep, the flutter point, and where no
 /// rigid-body mode takes part (the cantilever case) the divergence speed. This is the one
 /// call a live view makes after an edit: Goland (8 branches, 200 speeds) about 9 ms, the
-/// transport wing on its fuselage (10 branches) about 40 ms on the build machine (README,
+/// transport wing on its fuselage (10 branches) about 40 ms on the build machine (`docs/development.md`,
 /// "Performance").
 /// Errors: [`FlutterError::NoAero`] without aerodynamic data, [`FlutterError::Field`] for a
 /// model that breaks a rule of the schema.

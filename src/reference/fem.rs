@@ -81,7 +81,7 @@ const ROUNDING: f64 = 1e-12;
 
 /// The most stations [`solve`] takes. Elements span as many station rows as fall inside them
 /// (their integrals follow every row), so the meshes are sized by the modes, not the table, and
-/// the cost grows linearly with the rows (2,001 stations: see the README's benchmarks); past
+/// the cost grows linearly with the rows (2,001 stations: see the benchmarks in `docs/development.md`); past
 /// this a model gets a clear refusal at once.
 pub const MAX_STATIONS: usize = 50_000;
 

@@ -776,7 +776,7 @@ fn a_closed_standard_output_is_an_error() {
 #[test]
 fn special_files_and_deep_nesting_fail_at_once_with_one_line() {
     // On main: /dev/zero grew past 4 GB, a FIFO without a writer blocked for ever, and the
-    // 100,000-deep file took 40-49 s. The time measured now is in the README; here a hang
+    // 100,000-deep file took 40-49 s. The time measured now is in `docs/cli.md`; here a hang
     // fails after a generous minute.
     let dir = tempfile::tempdir().unwrap();
     let fifo = dir.path().join("fifo.yaml");

@@ -456,8 +456,8 @@ fn flutter_status(sc: &vt100::Screen) -> Option<(String, bool)> {
 /// Edit → current flutter panel with the real loop: GJ of the root station × 1.05 and back,
 /// each time timed from the key's bytes to the frame whose status bar shows the new flutter
 /// speed, unmarked (the background worker's result, through the app's waker). The medians are
-/// printed (`cargo test --release tui_pty::edit_to -- --nocapture`); README, "Performance",
-/// quotes them. The bound asserted is loose (a loaded machine must not fail it); the target
+/// printed (`cargo test --release tui_pty::edit_to -- --nocapture`); `docs/development.md`,
+/// "Performance", quotes them. The bound asserted is loose (a loaded machine must not fail it); the target
 /// is 100 ms.
 #[test]
 fn edit_to_current_flutter_panel_in_a_real_terminal() {

@@ -426,7 +426,7 @@ fn the_status_line_shows_the_flutter_speed_and_its_change_from_the_baseline() {
     let mut a = goland();
     let (base, current) = shown_flutter(&a);
     assert!(current);
-    // The library's value for the shipped model (README: 137.2573 m/s).
+    // The library's value for the shipped model (`docs/reference-cases.md`: 137.2573 m/s).
     assert!((base - 137.2573).abs() < 1e-3, "{base}");
     assert_eq!(status_text(&a).as_deref(), Some("flutter 137.3 m/s"));
     press(&mut a, "b");
