@@ -580,6 +580,20 @@ pub enum FemError {
         "the finite-element reference takes at most {max} stations (this model has {stations}: every station is a node of every mesh)"
     )]
     TooManyStations { stations: usize, max: usize },
+    /// A table whose stiffness changes so steeply, and between so many neighbouring rows, that
+    /// the graded quadrature of every mesh would take seconds (see
+    /// [`crate::reference::fem::MAX_GRADED_PIECES`]).
+    #[error(
+        "the finite-element reference is not computed for this table: {field} changes by a factor of {ratio:.0e} between stations[{row}] and stations[{next}] (and steeply elsewhere), which needs {pieces} graded quadrature pieces per mesh (at most {max})",
+        next = row + 1
+    )]
+    SteepTable {
+        pieces: usize,
+        max: usize,
+        field: &'static str,
+        row: usize,
+        ratio: f64,
+    },
 }
 
 /// A name that is not one of an enum's (`--case sideways`).

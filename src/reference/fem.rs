@@ -85,6 +85,40 @@ const ROUNDING: f64 = 1e-12;
 /// this a model gets a clear refusal at once.
 pub const MAX_STATIONS: usize = 50_000;
 
+/// The most graded quadrature pieces a table's stiffness may ask for on one mesh
+/// ([`graded_pieces`]). Each piece is 16 points of every element's integrals on every mesh: a
+/// smooth table asks for none, a realistic one with a few steep intervals (a tip whose EI falls
+/// by decades) for tens; a 201-row table whose EI and GJ alternate between 1e-3 and 1e12 asks
+/// for 20,000 and would take seconds. Past this the reference is refused at once.
+pub const MAX_GRADED_PIECES: usize = 8_000;
+
+/// The graded pieces the reference's composite rule puts in the table's station intervals
+/// (`docs/method.md` §"Finite-element reference model"): in an interval where EI (or GJ)
+/// changes by a factor r > 2, about log2 r, the cuts doubling their distance from the soft end.
+/// Returns the total and the steepest interval `(field, row, ratio)`.
+pub fn graded_pieces(model: &Model) -> (usize, Option<(&'static str, usize, f64)>) {
+    let mut total = 0usize;
+    let mut steepest: Option<(&'static str, usize, f64)> = None;
+    for (row, w) in model.stations.windows(2).enumerate() {
+        if w[1].x <= w[0].x {
+            continue;
+        }
+        for (field, a, b) in [("EI", w[0].ei, w[1].ei), ("GJ", w[0].gj, w[1].gj)] {
+            let (lo, hi) = (a.min(b), a.max(b));
+            if !(lo > 0.0 && hi > 2.0 * lo) {
+                continue;
+            }
+            let ratio = hi / lo;
+            let n = ratio.log2().min(2100.0) as usize;
+            total = total.saturating_add(n);
+            if steepest.is_none_or(|s| ratio > s.2) {
+                steepest = Some((field, row, ratio));
+            }
+        }
+    }
+    (total, steepest)
+}
+
 /// The most unknowns a refined mesh may have (see [`solve_with`]).
 pub const MAX_UNKNOWNS: usize = 6_000;
 
@@ -392,6 +426,18 @@ pub fn solve_with(
         return Err(FemError::TooManyStations {
             stations: model.stations.len(),
             max: MAX_STATIONS,
+        });
+    }
+    let (pieces, steepest) = graded_pieces(model);
+    if pieces > MAX_GRADED_PIECES
+        && let Some((field, row, ratio)) = steepest
+    {
+        return Err(FemError::SteepTable {
+            pieces,
+            max: MAX_GRADED_PIECES,
+            field,
+            row,
+            ratio,
         });
     }
     let scaled = Scaled::new(model, case, coupling)?;

@@ -992,3 +992,65 @@ fn a_stiffness_step_of_1e8_keeps_every_digit() {
         assert!(*w >= f * (1.0 - 1e-10), "Ritz {w} below the reference {f}");
     }
 }
+
+/// A table whose EI and GJ alternate between 1e-3 and 1e12 from row to row would need 20,000
+/// graded quadrature pieces on every mesh (seconds of work on every pause of the workbench):
+/// the reference refuses it at once, naming the steepest interval, while a wing whose tip
+/// interval alone falls by twelve decades is still computed, and every shipped model is far
+/// below the cap.
+#[test]
+fn a_table_of_alternating_stiffness_is_refused_and_a_steep_tip_is_not() {
+    let mut m = uniform(100.0, 1.0, 0.0, 1.0, 1.0, 1.0);
+    m.stations = (0..201)
+        .map(|i| {
+            let (ei, gj) = if i % 2 == 1 {
+                (1e-3, 1e12)
+            } else {
+                (1e12, 1e-3)
+            };
+            Station {
+                x: i as f64 / 200.0,
+                m: 0.02,
+                me: 0.0,
+                im: 4.0,
+                ei,
+                gj,
+                chord: None,
+                ea: None,
+            }
+        })
+        .collect();
+    m.validate().unwrap();
+    let (pieces, steepest) = reference::fem::graded_pieces(&m);
+    assert!(pieces > reference::fem::MAX_GRADED_PIECES, "{pieces}");
+    assert_eq!(steepest.map(|s| (s.0, s.1)), Some(("EI", 0)));
+    let e = reference::solve(&m, Case::Cantilever, Coupling::Coupled, 12).unwrap_err();
+    assert!(matches!(e, FemError::SteepTable { .. }), "{e}");
+    let text = e.to_string();
+    assert!(
+        text.contains("EI changes by a factor of 1e15 between stations[0] and stations[1]"),
+        "{text}"
+    );
+
+    // One steep interval at the tip: a few dozen pieces, computed.
+    let mut tip = uniform(100.0, 1.0, 0.0, 1.0, 1e9, 1e9);
+    tip.stations.insert(
+        1,
+        Station {
+            x: 0.9,
+            ..tip.stations[0]
+        },
+    );
+    tip.stations[2].ei = 1e-3;
+    tip.validate().unwrap();
+    let (pieces, _) = reference::fem::graded_pieces(&tip);
+    assert!((35..=45).contains(&pieces), "{pieces}");
+    let r = fe(&tip, Case::Cantilever, Coupling::Coupled, 4);
+    assert!(r.omega.iter().all(|w| w.is_finite() && *w > 0.0));
+
+    for e in std::fs::read_dir(model_path("")).unwrap().flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        let (pieces, _) = reference::fem::graded_pieces(&model(&name));
+        assert!(pieces < 100, "{name}: {pieces}");
+    }
+}
