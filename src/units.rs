@@ -107,6 +107,20 @@ impl UnitSystem {
     }
 }
 
+/// `v` with `digits` significant figures, plain notation for everyday magnitudes (1e-4 up to
+/// 1e9) and scientific notation outside them, so no magnitude prints hundreds of digits.
+pub fn sig(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-4..9).contains(&mag) {
+        return format!("{:.*e}", digits.saturating_sub(1), v);
+    }
+    let decimals = (digits as i32 - 1 - mag).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -118,7 +118,7 @@ pub const MACH_WARNING: f64 = 0.7;
 impl std::fmt::Display for FlutterWarning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let speed = |v: &Option<f64>| match v {
-            Some(v) => crate::report::sig(*v, 7),
+            Some(v) => crate::units::sig(*v, 7),
             None => "none".to_string(),
         };
         match self {
@@ -136,12 +136,12 @@ impl std::fmt::Display for FlutterWarning {
                 f,
                 "the divergence speeds of the p-k march and of the static problem disagree: {} and {}",
                 speed(p_k),
-                crate::report::sig(*static_problem, 7)
+                crate::units::sig(*static_problem, 7)
             ),
             FlutterWarning::HighMach { speed, normal_mach } => write!(
                 f,
                 "the flutter point at {} is at Mach {normal_mach:.3} normal to the elastic axis, above {MACH_WARNING}: the Prandtl-Glauert correction of strip theory degrades there",
-                crate::report::sig(*speed, 7)
+                crate::units::sig(*speed, 7)
             ),
         }
     }

@@ -59,8 +59,8 @@ use serde::Serialize;
 use super::FlutterError;
 use super::strips::{ModalAero, ModeKind};
 use super::track::{C64, CMatrix, CVector};
-use crate::report::sig;
 use crate::units;
+use crate::units::sig;
 
 /// An oscillatory root whose frequency falls below this fraction of the frequency scale is a
 /// real root.
