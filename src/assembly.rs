@@ -503,7 +503,7 @@ impl WingMatrices {
             })
             .flatten();
         let Some(changed) = changed else {
-            *self = WingMatrices::new(model, sampled);
+            *self = self.rebuilt(model, sampled);
             return false;
         };
         if reshaped {
@@ -577,6 +577,32 @@ impl WingMatrices {
             self.updates += 1;
         }
         true
+    }
+
+    /// The integrals of `model` on `sampled` assembled in full, the station weights of the
+    /// panels the two rules share copied from these matrices' when they were computed afresh
+    /// (no in-place updates since, so they hold no accumulated rounding): the same matrices as
+    /// [`WingMatrices::new`], cheaper on a long table when an edit reshapes the basis.
+    fn rebuilt(&self, model: &Model, sampled: &std::sync::Arc<Sampled>) -> WingMatrices {
+        if self.updates != 0 {
+            return WingMatrices::new(model, sampled);
+        }
+        let weights = sampled.rule.station_weights_reusing(
+            &model.table(),
+            &self.sampled.rule,
+            &StationTable::new(&self.stations),
+            &self.weights,
+        );
+        let (m, k) = assemble_with(model.semispan, sampled, &weights);
+        WingMatrices {
+            sampled: sampled.clone(),
+            stations: model.stations.clone(),
+            semispan: model.semispan,
+            weights,
+            m,
+            k,
+            updates: 0,
+        }
     }
 
     /// Add the change of station `i`'s values from `old` to `new` to the matrices.

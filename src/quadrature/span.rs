@@ -204,6 +204,9 @@ fn break_moments(tau: f64, n: usize, d: &mut [f64; MOMENTS], e: &mut [f64; MOMEN
     }
 }
 
+/// More changed rows than this: [`SpanRule::station_weights_reusing`] computes every panel.
+const MAX_REUSE_CHANGES: usize = 64;
+
 /// Room for the moments of the highest order.
 const MOMENTS: usize = MAX_ORDER + 2;
 
@@ -475,6 +478,89 @@ impl SpanRule {
         out
     }
 
+    /// [`Self::station_weights`] of `table`, with the panels this rule shares with `prev` copied
+    /// from `prev_weights` (the station weights of `prev_table` on `prev`, computed afresh, not
+    /// updated in place) wherever no changed row reaches them. The result is the same, to the
+    /// bit, as [`Self::station_weights`]: each panel's weights depend only on the panel and on the
+    /// properties between the rows around it, and on each property's largest magnitude (which
+    /// decides what counts as a break), so a copy is taken only where all of those are the same.
+    /// An edit of one station that reshapes the enriched basis then pays for the panels near
+    /// the edit, not for every row of a long table.
+    pub fn station_weights_reusing(
+        &self,
+        table: &StationTable,
+        prev: &SpanRule,
+        prev_table: &StationTable,
+        prev_weights: &[Vec<f64>; 5],
+    ) -> [Vec<f64>; 5] {
+        self.reusing_counted(table, prev, prev_table, prev_weights)
+            .0
+    }
+
+    /// [`Self::station_weights_reusing`] and the number of panels copied.
+    fn reusing_counted(
+        &self,
+        table: &StationTable,
+        prev: &SpanRule,
+        prev_table: &StationTable,
+        prev_weights: &[Vec<f64>; 5],
+    ) -> ([Vec<f64>; 5], usize) {
+        let (rows, old) = (table.rows(), prev_table.rows());
+        let props: [fn(&Station) -> f64; 5] = [|s| s.m, |s| s.me, |s| s.im, |s| s.ei, |s| s.gj];
+        let scale = |rows: &[Station], f: fn(&Station) -> f64| {
+            rows.iter().map(|s| f(s).abs()).fold(0.0, f64::max)
+        };
+        let same_rows = rows.len() == old.len()
+            && rows.iter().zip(old).all(|(a, b)| a.x == b.x)
+            && props.iter().all(|&f| scale(rows, f) == scale(old, f))
+            && prev_weights.iter().all(|w| w.len() == prev.len());
+        // The supports of the changed rows' hats: from the nearest row with another x on either
+        // side to the nearest on the other.
+        let mut reach: Vec<(f64, f64)> = Vec::new();
+        if same_rows {
+            for (r, (a, b)) in rows.iter().zip(old).enumerate() {
+                if props.iter().any(|&f| f(a).to_bits() != f(b).to_bits()) {
+                    let x = a.x;
+                    let lo = rows[..r].iter().rev().find(|s| s.x < x).map_or(x, |s| s.x);
+                    let hi = rows[r + 1..].iter().find(|s| s.x > x).map_or(x, |s| s.x);
+                    reach.push((lo, hi));
+                }
+            }
+        }
+        if !same_rows || reach.len() > MAX_REUSE_CHANGES {
+            return (self.station_weights(table), 0);
+        }
+        let mut copied = 0;
+        let profiles = props.map(|f| Profile::of(rows.iter().map(|s| (s.x, f(s)))));
+        let refs: Vec<&Profile> = profiles.iter().collect();
+        let mut out: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; self.len()]);
+        let mut j = 0;
+        let mut run_start: Option<usize> = None;
+        for (i, p) in self.panels.iter().enumerate() {
+            while j < prev.panels.len() && prev.panels[j].a < p.a {
+                j += 1;
+            }
+            let shared = prev.panels.get(j) == Some(p);
+            let touched = reach.iter().any(|&(lo, hi)| p.b > lo && p.a < hi);
+            if shared && !touched {
+                if let Some(s) = run_start.take() {
+                    self.profile_weights(&refs, s..i, &mut out, 0);
+                }
+                copied += 1;
+                let (to, from) = (self.first[i], prev.first[j]);
+                for (o, w) in out.iter_mut().zip(prev_weights) {
+                    o[to..to + p.order].copy_from_slice(&w[from..from + p.order]);
+                }
+            } else if run_start.is_none() {
+                run_start = Some(i);
+            }
+        }
+        if let Some(s) = run_start {
+            self.profile_weights(&refs, s..self.panels.len(), &mut out, 0);
+        }
+        (out, copied)
+    }
+
     /// `∂W/∂p_r`: the weights of the hat function of row `r` (1 at that row, on its side of a
     /// step, 0 at every other row): the first point they apply to and one weight per point from
     /// there (the points of the panels that meet the hat's support).
@@ -610,6 +696,82 @@ fn stiffness_at(s: &Stiffness, xi: f64, outboard: bool) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Reusing the panels two rules share gives the weights computed afresh, to the bit: for
+    /// edits of one and of several rows (a step among them), on rules whose panels differ near
+    /// the edit (a static response's break added, as the enriched basis does) and elsewhere.
+    #[test]
+    fn reused_station_weights_are_the_fresh_ones_to_the_bit() {
+        let n = 301;
+        let rows: Vec<Station> = (0..n)
+            .map(|i| {
+                let x = (i.min(n - 2) as f64 / (n - 2) as f64).min(1.0);
+                let c = 1.0 - 0.7 * x;
+                Station {
+                    x,
+                    m: 0.06 * c.powf(1.3),
+                    me: -0.6 * c,
+                    im: 90.0 * c * c,
+                    ei: 6e10 * c.powf(3.6),
+                    gj: 4e10 * c.powf(3.4),
+                    chord: None,
+                    ea: None,
+                }
+            })
+            .collect();
+        // A step at the tip (the last two rows share x = 1) and one at 0.4.
+        let mut rows = rows;
+        rows[120].x = rows[121].x;
+        let plan = |t: &StationTable, breaks: &[f64]| {
+            SpanRule::from_panels(SpanRule::plan(&table_breaks(t), breaks, &[], 40.0))
+        };
+        let old_table = StationTable::new(&rows);
+        let before = plan(&old_table, &[0.3]);
+        let fresh_before = before.station_weights(&old_table);
+        let edits: [&[usize]; 3] = [&[150], &[120, 121], &[30, 77, 200, 299]];
+        for rows_edited in edits {
+            let mut new_rows = rows.clone();
+            for &r in rows_edited {
+                new_rows[r].ei *= 1.05;
+                new_rows[r].m /= 1.05;
+            }
+            let t = StationTable::new(&new_rows);
+            for breaks in [&[0.3][..], &[0.3, 0.5], &[0.3, 0.5, 0.9], &[]] {
+                let after = plan(&t, breaks);
+                let (reused, copied) =
+                    after.reusing_counted(&t, &before, &old_table, &fresh_before);
+                // On the same panels every one away from the edited rows is copied; with a
+                // break added, those of the cut intervals the break left alone.
+                let np = after.panels.len();
+                let want = match breaks.len() {
+                    0 => 0,
+                    1 => np - 2 * rows_edited.len() - 1,
+                    _ => 1,
+                };
+                assert!(copied >= want, "{copied} of {np} copied, breaks {breaks:?}");
+                let fresh = after.station_weights(&t);
+                for k in 0..5 {
+                    assert_eq!(reused[k].len(), fresh[k].len());
+                    for (c, (a, b)) in reused[k].iter().zip(&fresh[k]).enumerate() {
+                        assert_eq!(
+                            a.to_bits(),
+                            b.to_bits(),
+                            "edit {rows_edited:?}, breaks {breaks:?}, property {k}, point {c}"
+                        );
+                    }
+                }
+            }
+        }
+        // A moved row or a new largest value: everything afresh, still the same weights.
+        let mut moved = rows.clone();
+        moved[10].x += 1e-4;
+        moved[0].ei *= 2.0;
+        let t = StationTable::new(&moved);
+        let after = plan(&t, &[0.3]);
+        let (reused, copied) = after.reusing_counted(&t, &before, &old_table, &fresh_before);
+        assert_eq!(copied, 0);
+        assert_eq!(reused, after.station_weights(&t));
+    }
 
     fn station(x: f64, m: f64) -> Station {
         Station {
