@@ -364,7 +364,7 @@ fn describe(text: &str, modified: Option<std::time::SystemTime>) -> String {
         .map(|d| {
             format!(
                 "written {} ago",
-                crate::tui::app::short_duration(d.as_secs())
+                crate::tui::format::short_duration(d.as_secs())
             )
         })
         .unwrap_or_else(|| "written at an unknown time".into());

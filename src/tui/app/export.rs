@@ -24,11 +24,12 @@
 //! the mode tracking's match, as the Modes panel shows it (matched by shape, with the MAC).
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde_json::{Value as Json, json};
 
 use super::state::App;
+pub use super::types::{Export, ExportFile};
 use crate::model::EMBEDDED_NAME;
 use crate::solver::Mode;
 
@@ -49,46 +50,6 @@ pub const COLUMNS: [&str; 11] = [
     "delta_pct",
     "mac",
 ];
-
-/// One exported file: its name after the model's (`modes.csv`: `NAME.modes.csv`) and text.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ExportFile {
-    pub suffix: String,
-    pub text: String,
-}
-
-/// What an export writes, and where.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Export {
-    /// The folder: the model's, or the current one.
-    pub dir: PathBuf,
-    /// The model file's name without its extension.
-    pub stem: String,
-    pub files: Vec<ExportFile>,
-}
-
-impl Export {
-    /// The paths of the set numbered `k` (1: `NAME.…`, k > 1: `NAME-k.…`).
-    pub fn paths(&self, k: usize) -> Vec<PathBuf> {
-        let stem = if k <= 1 {
-            self.stem.clone()
-        } else {
-            format!("{}-{k}", self.stem)
-        };
-        self.files
-            .iter()
-            .map(|f| self.dir.join(format!("{stem}.{}", f.suffix)))
-            .collect()
-    }
-
-    /// The first set of paths none of which exists (by `exists`).
-    pub fn free_paths(&self, exists: impl Fn(&Path) -> bool) -> Vec<PathBuf> {
-        (1..)
-            .map(|k| self.paths(k))
-            .find(|ps| !ps.iter().any(|p| exists(p)))
-            .unwrap_or_default()
-    }
-}
 
 /// How a mode compares with the baseline: the baseline mode it is matched with, that mode's
 /// frequency, the change in percent and the MAC of the match.

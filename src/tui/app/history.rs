@@ -1,5 +1,5 @@
 //! Undo and redo: two stacks of changes. Generic over what a change is; the workbench stores
-//! what each edit changed ([`super::state::Change`]: a path with the old and new value, an
+//! what each edit changed ([`super::types::Change`]: a path with the old and new value, an
 //! inserted or deleted row, the old and new analysis settings), never a copy of the model, so
 //! a thousand edits cost a few tens of kilobytes however many stations the model has.
 

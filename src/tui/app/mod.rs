@@ -20,9 +20,10 @@ pub mod expr;
 pub mod fields;
 pub mod history;
 mod state;
+mod types;
 mod update;
 
-pub use state::{
-    App, Change, Effect, InputMode, MAX_PROMPT_CHARS, Message, Panel, RecoveryOffer, short_duration,
-};
+pub use crate::tui::format::short_duration;
+pub use state::App;
+pub use types::{Change, Effect, InputMode, MAX_PROMPT_CHARS, Message, Panel, RecoveryOffer};
 pub use update::{action_for, handle_key, paste, update};

@@ -6,11 +6,9 @@
 
 use std::path::{Path, PathBuf};
 
-use tui_input::Input;
-
-use super::export::Export;
 use super::fields;
 use super::history::{History, UNDO_DEPTH};
+use super::types::{Change, Effect, InputMode, Message, Panel, RecoveryOffer};
 use crate::determinant::{Method, Sweep};
 use crate::error::{FieldError, Rule, SolveError, Value};
 use crate::estimate::Estimates;
@@ -19,192 +17,14 @@ use crate::flutter::sensitivity::FlutterSensitivities;
 use crate::flutter::{Air, ConditionResult};
 use crate::model::{
     ChangedOnDisk, EMBEDDED_EXAMPLE, EMBEDDED_NAME, Field, FileIdentity, Layout, LoadedModel,
-    Model, OriginalText, PointMass, SaveText, Saved, Station, StationField, num,
+    Model, OriginalText, SaveText, Saved, StationField, num,
 };
 use crate::sensitivity::{self, Sensitivities};
 use crate::solver::{Analysis, DEFAULT_SWEEP_POINTS, Solution, Solver, sweep_points};
 use crate::tracking::{Baseline, Tracking};
 use crate::tui::background::{Background, FlutterExtras, Outcome, Request};
 use crate::tui::event::Waker;
-use crate::tui::keymap;
-
-/// Longest text a prompt holds, in characters: far more than any number or path needs; a
-/// longer paste is cut there (and the status bar says so).
-pub const MAX_PROMPT_CHARS: usize = 4096;
-
-/// The panel that has the keyboard.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Panel {
-    Stations,
-    Airplane,
-    Modes,
-}
-
-impl Panel {
-    pub(super) fn next(self) -> Panel {
-        match self {
-            Panel::Stations => Panel::Airplane,
-            Panel::Airplane => Panel::Modes,
-            Panel::Modes => Panel::Stations,
-        }
-    }
-
-    pub(super) fn prev(self) -> Panel {
-        match self {
-            Panel::Stations => Panel::Modes,
-            Panel::Airplane => Panel::Stations,
-            Panel::Modes => Panel::Airplane,
-        }
-    }
-}
-
-/// The keyboard's current meaning, with what the open prompt holds.
-#[derive(Debug, Clone)]
-pub enum InputMode {
-    Normal,
-    /// Editing the value of a model field (in every selected row).
-    Edit {
-        /// The field under the cursor: its value is the prefilled text.
-        target: Field,
-        input: Input,
-        /// The prefilled text is selected: the first typed character replaces it (a movement
-        /// key keeps it for editing).
-        replace: bool,
-        /// The selected station rows, first and last, when the edit applies to the column of
-        /// `target` in each of them.
-        rows: Option<(usize, usize)>,
-    },
-    /// Renaming point mass `index` (the edit prompt's keys).
-    Rename {
-        index: usize,
-        input: Input,
-        replace: bool,
-    },
-    SaveAs {
-        input: Input,
-        /// The prefilled name is selected: the first typed character replaces it, as in the
-        /// edit prompt (a movement key keeps it for editing).
-        replace: bool,
-    },
-    ConfirmQuit,
-    /// The `?` overlay, scrolled down by this many lines.
-    Help {
-        scroll: u16,
-    },
-    /// Save-as onto a file that exists: replace it?
-    Overwrite {
-        path: PathBuf,
-    },
-    /// The file changed on disk since it was loaded (or last saved): overwrite, reload, cancel?
-    ChangedOnDisk {
-        path: PathBuf,
-        /// What the save found, for the question.
-        what: String,
-    },
-    /// Reload the file, discarding the workbench's edits?
-    ConfirmReload {
-        path: PathBuf,
-    },
-    /// A recovery file with unsaved edits of this model was found at start: recover, compare,
-    /// discard, or quit?
-    Recover,
-    /// What the recovery file would change, one field per line (any key goes back).
-    Compare {
-        lines: Vec<String>,
-    },
-}
-
-impl InputMode {
-    /// The key table's mode for this input mode.
-    pub fn keymap_mode(&self) -> keymap::Mode {
-        match self {
-            InputMode::Normal => keymap::Mode::Normal,
-            InputMode::Edit { .. } | InputMode::Rename { .. } => keymap::Mode::Edit,
-            InputMode::SaveAs { .. } => keymap::Mode::SaveAs,
-            InputMode::ConfirmQuit => keymap::Mode::ConfirmQuit,
-            InputMode::Help { .. } => keymap::Mode::Help,
-            InputMode::Overwrite { .. } => keymap::Mode::Overwrite,
-            InputMode::ChangedOnDisk { .. } => keymap::Mode::ChangedOnDisk,
-            InputMode::ConfirmReload { .. } => keymap::Mode::ConfirmReload,
-            InputMode::Recover => keymap::Mode::Recover,
-            InputMode::Compare { .. } => keymap::Mode::Compare,
-        }
-    }
-}
-
-/// The line in the status bar.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Message {
-    pub text: String,
-    pub error: bool,
-}
-
-/// What the caller must do after an update: everything that touches the disk or ends the
-/// session. The terminal loop hands these to `tui::session`; `render` carries none out.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Effect {
-    None,
-    /// Save the document through this path (the file it was loaded from or last saved to),
-    /// checking first that nobody changed it since.
-    Save(PathBuf),
-    /// Save-as to the name typed (`~` not expanded yet): ask before replacing a file.
-    SaveAs(String),
-    /// Save to this path, replacing whatever is there: the user said so.
-    Overwrite(PathBuf),
-    /// Read the file again, discarding the edits: the user said so.
-    Reload(PathBuf),
-    /// Remove the recovery file offered at start: the user discarded it.
-    DiscardRecovery,
-    /// Write the modes table and the selected mode's shape (names chosen so that nothing is
-    /// overwritten).
-    Export(Export),
-    Quit,
-}
-
-/// What one edit changed: enough to undo and redo it, and no copy of the model.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Change {
-    /// A number of the model.
-    Value { field: Field, old: f64, new: f64 },
-    /// Several numbers changed in one step (a column of selected rows): field, old, new.
-    Values(Vec<(Field, f64, f64)>),
-    /// A station row inserted at `index`.
-    InsertStation { index: usize, row: Station },
-    /// The station row that was at `index`, deleted.
-    DeleteStation { index: usize, row: Station },
-    /// A point mass added at `index` of the list.
-    InsertPointMass { index: usize, mass: PointMass },
-    /// The point mass that was at `index`, deleted.
-    DeletePointMass { index: usize, mass: PointMass },
-    /// The analysis settings (case, coupling, N, M).
-    Analysis { old: Analysis, new: Analysis },
-    /// A point mass renamed.
-    Rename {
-        index: usize,
-        old: String,
-        new: String,
-    },
-    /// The station table replaced as a whole (a block of rows pasted): the old and the new
-    /// table (the stations only, not the model).
-    Stations {
-        old: Vec<Station>,
-        new: Vec<Station>,
-    },
-}
-
-/// Unsaved edits found in a recovery file when the model was opened.
-#[derive(Debug, Clone)]
-pub struct RecoveryOffer {
-    /// The recovery file.
-    pub file: PathBuf,
-    /// The document it holds (validated).
-    pub model: Model,
-    /// When and by whom it was written, for the question ("written 3 min ago").
-    pub about: String,
-    /// The model's other recovery files (other sessions'), with what is known of each: the
-    /// question lists them, and each is offered in turn after this one is discarded.
-    pub others: Vec<(PathBuf, String)>,
-}
+use crate::tui::format::short_duration;
 
 /// The whole workbench state. The fields are private to the `app` module; the views and
 /// callers read them through the accessors below.
@@ -1392,7 +1212,6 @@ fn flutter_speed(r: &Result<Box<FlutterAnalysis>, String>) -> Option<f64> {
     r.as_ref().ok().and_then(|a| a.flutter).map(|p| p.speed)
 }
 
-/// `3 s`, `5 min`, `2 h`, `4 days`.
 /// "1 value rewritten in place, 1 entry inserted": what a layout-keeping save changed.
 fn describe_edits(edits: &[crate::model::Edit]) -> String {
     use crate::model::EditKind;
@@ -1424,15 +1243,6 @@ fn describe_edits(edits: &[crate::model::Edit]) -> String {
     .map(|(n, one, many)| plural(n, one, many))
     .collect::<Vec<_>>()
     .join(", ")
-}
-
-pub fn short_duration(secs: u64) -> String {
-    match secs {
-        s if s < 90 => format!("{s} s"),
-        s if s < 90 * 60 => format!("{} min", s / 60),
-        s if s < 36 * 3600 => format!("{} h", s / 3600),
-        s => format!("{} days", s / 86400),
-    }
 }
 
 #[cfg(test)]

@@ -5,7 +5,8 @@ use tui_input::Input;
 
 use super::expr::{self, EditExpr};
 use super::fields;
-use super::state::{App, Change, Effect, InputMode, MAX_PROMPT_CHARS, Panel};
+use super::state::App;
+use super::types::{Change, Effect, InputMode, MAX_PROMPT_CHARS, Panel};
 use crate::model::{Field, MAX_MODES, PointMass, PointMassField, StationField, num};
 use crate::solver::Analysis;
 use crate::tui::action::{Action, Dir, InputRequest};
