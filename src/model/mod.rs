@@ -49,6 +49,7 @@
 //! `docs/method.md` §"Physical model" says what every quantity means.
 
 mod diff;
+mod edit;
 mod field;
 mod identity;
 mod load;
@@ -63,6 +64,7 @@ mod validate;
 mod yaml;
 
 pub use diff::{Change, changes};
+pub use edit::{MergedRows, NEW_POINT_MASS_SHARE, NEW_POINT_MASS_X, RowEditError};
 pub use field::{
     AeroField, ConditionField, Field, FuselageField, PointMassField, Setting, StationField,
     SuspensionField,

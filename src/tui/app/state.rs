@@ -936,26 +936,25 @@ impl App {
             }
             (&Change::InsertStation { index, row }, true)
             | (&Change::DeleteStation { index, row }, false) => {
-                self.model.stations.insert(index, row);
+                self.model.insert_station(index, row);
             }
             (&Change::InsertStation { index, .. }, false)
             | (&Change::DeleteStation { index, .. }, true) => {
-                self.model.stations.remove(index);
+                self.model.remove_station(index);
             }
             (Change::InsertPointMass { index, mass }, true)
             | (Change::DeletePointMass { index, mass }, false) => {
-                self.model.point_masses.insert(*index, mass.clone());
+                self.model.insert_point_mass(*index, mass.clone());
             }
             (Change::InsertPointMass { index, .. }, false)
             | (Change::DeletePointMass { index, .. }, true) => {
-                self.model.point_masses.remove(*index);
+                self.model.remove_point_mass(*index);
             }
             (&Change::Analysis { new, .. }, true) => self.analysis = new,
             (&Change::Analysis { old, .. }, false) => self.analysis = old,
             (Change::Rename { index, old, new }, forward) => {
-                if let Some(p) = self.model.point_masses.get_mut(*index) {
-                    p.name = if forward { new.clone() } else { old.clone() };
-                }
+                self.model
+                    .rename_point_mass(*index, if forward { new } else { old });
             }
             (Change::Stations { old, new }, forward) => {
                 self.model.stations = if forward { new.clone() } else { old.clone() };

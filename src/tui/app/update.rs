@@ -7,7 +7,7 @@ use super::expr::{self, EditExpr};
 use super::fields;
 use super::state::App;
 use super::types::{Change, Effect, InputMode, MAX_PROMPT_CHARS, Panel};
-use crate::model::{Field, MAX_MODES, PointMass, PointMassField, StationField, num};
+use crate::model::{Field, MAX_MODES, PointMassField, StationField, num};
 use crate::solver::Analysis;
 use crate::tui::action::{Action, Dir, InputRequest};
 use crate::tui::input::Key;
@@ -480,65 +480,32 @@ fn split_station(app: &mut App) {
         return;
     }
     app.visual = None;
-    let st = &app.model.stations;
-    let r = app.row.min(st.len() - 1);
-    let x = st[r].x;
-    if r == 0 || r + 1 == st.len() {
-        app.error(format!(
-            "refused: a step needs wing on both sides, and stations[{r}] is the {} (x/L = {}): split an inner station",
-            if r == 0 { "root" } else { "tip" },
-            num(x)
-        ));
-        return;
-    }
-    if st[r - 1].x == x || st[r + 1].x == x {
-        let other = if st[r - 1].x == x { r - 1 } else { r + 1 };
-        app.error(format!(
-            "refused: stations[{r}] and stations[{other}] already make a step at x/L = {} (at most two rows share one x)",
-            num(x)
-        ));
-        return;
-    }
-    let row = st[r];
+    let (index, row) = match app.model.step_station(app.row) {
+        Ok(step) => step,
+        Err(e) => {
+            app.error(format!("refused: {e}"));
+            return;
+        }
+    };
+    let r = index - 1;
     let what = format!(
-        "split stations[{r}] into a step at x/L = {}: row {r} ends the inboard part, row {} (the cursor) starts the outboard one",
-        num(x),
-        r + 1
+        "split stations[{r}] into a step at x/L = {}: row {r} ends the inboard part, row {index} (the cursor) starts the outboard one",
+        num(row.x),
     );
-    if app.edit(&what, Change::InsertStation { index: r + 1, row }) {
-        app.row = r + 1;
+    if app.edit(&what, Change::InsertStation { index, row }) {
+        app.row = index;
     }
 }
 
-/// Position of a point mass added with `i`: mid-span.
-pub const NEW_POINT_MASS_X: f64 = 0.5;
-/// Mass of a point mass added with `i`, as a fraction of the wing's own mass.
-pub const NEW_POINT_MASS_SHARE: f64 = 0.01;
-
-/// `i` in Airplane: add a small point mass at mid-span (1 % of the wing's mass, rounded to two
-/// figures; me = Im = 0, so it validates whatever the units), named `mass1`, `mass2`, … .
+/// `i` in Airplane: add a small point mass at mid-span ([`crate::model::Model::new_point_mass`]).
 fn add_point_mass(app: &mut App) {
-    let m = &app.model;
-    let carried: f64 = m.fuselage.mass + m.point_masses.iter().map(|p| p.mass).sum::<f64>();
-    let wing = m.total_mass() - carried;
-    let base = if wing > 0.0 { wing } else { m.total_mass() };
-    let mass = round_figures(NEW_POINT_MASS_SHARE * base, 2);
-    let name = (1..)
-        .map(|k| format!("mass{k}"))
-        .find(|n| !m.point_masses.iter().any(|p| &p.name == n))
-        .unwrap_or_default();
-    let index = m.point_masses.len();
-    let pm = PointMass {
-        name: name.clone(),
-        x: NEW_POINT_MASS_X,
-        mass,
-        me: 0.0,
-        im: 0.0,
-    };
+    let pm = app.model.new_point_mass();
+    let index = app.model.point_masses.len();
     let what = format!(
-        "added point mass {name} at x/L = {} with mass {} (1 % of the wing's), me = Im = 0: edit its rows",
-        num(NEW_POINT_MASS_X),
-        num(mass)
+        "added point mass {} at x/L = {} with mass {} (1 % of the wing's), me = Im = 0: edit its rows",
+        pm.name,
+        num(pm.x),
+        num(pm.mass)
     );
     if app.edit(&what, Change::InsertPointMass { index, mass: pm }) {
         let field = Field::PointMass(index, PointMassField::Mass);
@@ -563,7 +530,13 @@ fn rename(app: &mut App) {
         app.error("N renames the point mass under the cursor in Airplane (Tab to it, then a row of the mass)");
         return;
     };
-    let name = app.model.point_masses[index].name.clone();
+    let name = match app.model.point_mass(index) {
+        Ok(p) => p.name.clone(),
+        Err(e) => {
+            app.error(format!("refused: {e}"));
+            return;
+        }
+    };
     app.mode = InputMode::Rename {
         index,
         input: Input::new(name),
@@ -578,7 +551,6 @@ fn rename(app: &mut App) {
 /// order); a row at a new x is inserted, and needs every beam column (its chord and ea come
 /// from the table there). A paste that would break the model is refused, the table kept.
 fn paste_rows(app: &mut App, text: &str) {
-    use crate::model::Station;
     let table = match crate::spreadsheet::parse_block(text, &fields::STATION_COLUMNS, "paste") {
         Ok(t) => t,
         Err(e) => {
@@ -586,58 +558,27 @@ fn paste_rows(app: &mut App, text: &str) {
             return;
         }
     };
-    let Some(xcol) = table.columns.iter().position(|&c| c == StationField::X) else {
-        app.error("refused the paste: it has no x column, so its rows belong to no station");
-        return;
-    };
-    let old = app.model.stations.clone();
-    let mut new = old.clone();
-    let (mut replaced, mut inserted) = (0, 0);
-    let mut used: Vec<usize> = Vec::new();
-    for (line, values) in &table.rows {
-        let x = values[xcol];
-        let at = new
-            .iter()
-            .enumerate()
-            .position(|(i, s)| s.x == x && !used.contains(&i));
-        match at {
-            Some(i) => {
-                for (c, v) in table.columns.iter().zip(values) {
-                    new[i].set(*c, *v);
-                }
-                used.push(i);
-                replaced += 1;
-            }
-            None => {
-                if !table.complete() {
-                    app.error(format!(
-                        "refused the paste: row {line} is at x = {}, where there is no station, and the paste has not every column (x, m, me, Im, EI, GJ) to insert one",
-                        num(x)
-                    ));
-                    return;
-                }
-                let i = new.partition_point(|s| s.x <= x);
-                let mut row: Station = crate::model::StationTable::new(&old)
-                    .at(x.clamp(0.0, 1.0), crate::model::Side::Inboard);
-                for (c, v) in table.columns.iter().zip(values) {
-                    row.set(*c, *v);
-                }
-                for u in used.iter_mut() {
-                    if *u >= i {
-                        *u += 1;
-                    }
-                }
-                new.insert(i, row);
-                used.push(i);
-                inserted += 1;
-            }
+    let merged = match app.model.merge_station_rows(&table.columns, &table.rows) {
+        Ok(m) => m,
+        Err(e) => {
+            app.error(format!("refused the paste: {e}"));
+            return;
         }
-    }
+    };
     let what = format!(
-        "pasted {} rows: {replaced} replaced, {inserted} inserted (u undoes the paste)",
-        table.rows.len()
+        "pasted {} rows: {} replaced, {} inserted (u undoes the paste)",
+        table.rows.len(),
+        merged.replaced,
+        merged.inserted
     );
-    app.edit(&what, Change::Stations { old, new });
+    let old = app.model.stations.clone();
+    app.edit(
+        &what,
+        Change::Stations {
+            old,
+            new: merged.stations,
+        },
+    );
 }
 
 /// `d` in Airplane: delete the point mass under the cursor.
@@ -648,7 +589,13 @@ fn delete_point_mass(app: &mut App) {
         );
         return;
     };
-    let mass = app.model.point_masses[i].clone();
+    let mass = match app.model.point_mass(i) {
+        Ok(p) => p.clone(),
+        Err(e) => {
+            app.error(format!("refused: {e}"));
+            return;
+        }
+    };
     let what = format!(
         "deleted point mass {} at x/L = {} (u brings it back)",
         fields::point_mass_name(&app.model, i),
@@ -660,51 +607,34 @@ fn delete_point_mass(app: &mut App) {
     }
 }
 
-/// `v` rounded to `n` significant figures.
-fn round_figures(v: f64, n: i32) -> f64 {
-    if v == 0.0 || !v.is_finite() {
-        return v;
-    }
-    format!("{:.*e}", (n.max(1) - 1) as usize, v)
-        .parse()
-        .unwrap_or(v)
-}
-
 fn insert_station(app: &mut App) {
     app.visual = None;
-    let st = &app.model.stations;
-    let r = app.row.min(st.len() - 1);
-    // Split the interval after the cursor, or before it at the tip; never a step (zero length).
-    let pair = if r + 1 < st.len() && st[r + 1].x > st[r].x {
-        Some((r, r + 1))
-    } else if r >= 1 && st[r].x > st[r - 1].x {
-        Some((r - 1, r))
-    } else {
-        None
+    let (index, row) = match app.model.midpoint_station(app.row) {
+        Ok(new) => new,
+        Err(e) => {
+            app.error(e.to_string());
+            return;
+        }
     };
-    let Some((a, b)) = pair else {
-        app.error("no interval to split here (a step: two rows at one x)");
-        return;
-    };
-    let row = st[a].lerp(&st[b], 0.5);
     let what = format!("inserted station at x/L = {:.4}", row.x);
-    if app.edit(&what, Change::InsertStation { index: b, row }) {
-        app.row = b;
+    if app.edit(&what, Change::InsertStation { index, row }) {
+        app.row = index;
     }
 }
 
 fn delete_station(app: &mut App) {
     app.visual = None;
-    let n = app.model.stations.len();
     let r = app.row;
-    if r == 0 || r + 1 >= n {
-        app.error("the root and tip stations cannot be deleted");
-        return;
-    }
-    let row = app.model.stations[r];
+    let row = match app.model.deletable_station(r) {
+        Ok(row) => row,
+        Err(e) => {
+            app.error(e.to_string());
+            return;
+        }
+    };
     let what = format!("deleted station at x/L = {:.4}", row.x);
     if app.edit(&what, Change::DeleteStation { index: r, row }) {
-        app.row = r.min(app.model.stations.len() - 1);
+        app.row = r.min(app.model.stations.len().saturating_sub(1));
     }
 }
 
