@@ -31,9 +31,12 @@ pub const FLUTTER_QUIET: Duration = Duration::from_millis(40);
 use std::thread;
 use std::time::{Duration, Instant};
 
+use thiserror::Error;
+
+use crate::error::{FemError, SolveError};
 use crate::estimate::{self, Estimates};
 use crate::flutter::sensitivity::FlutterSensitivities;
-use crate::flutter::{self, Air, ConditionResult, FlutterAnalysis};
+use crate::flutter::{self, Air, ConditionResult, FlutterAnalysis, FlutterError};
 
 /// The workbench computes the reference for the first this many elastic modes (about what the
 /// Modes panel shows; 30 ms instead of 100-300 ms for 24); the modes above are bounded from
@@ -43,6 +46,26 @@ use crate::model::Model;
 use crate::solver::{Analysis, Solution, Solver};
 use crate::tui::app::Effect;
 use crate::tui::event::Waker;
+
+/// Why a background job has no result: one line, shown where the result would be.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum JobError {
+    /// The model could not be solved for the error estimates.
+    #[error("{0}")]
+    Solve(#[from] SolveError),
+    /// The finite-element reference behind the error estimates could not be computed.
+    #[error("no error estimate: {0}")]
+    Estimate(#[from] FemError),
+    /// The flutter analysis, its sensitivities or its boundary could not be computed.
+    #[error("{0}")]
+    Flutter(#[from] FlutterError),
+    /// The flutter-speed sensitivities need a flutter point that is not unstable from rest.
+    #[error("no flutter point to differentiate")]
+    NoFlutterPoint,
+}
+
+/// A background job's result, or why there is none.
+pub type JobResult<T> = Result<T, JobError>;
 
 /// A job for the worker.
 #[derive(Debug, Clone)]
@@ -82,8 +105,8 @@ pub struct FlutterExtras {
 /// What the extras of a flutter job gave (`None` where they were not asked for).
 #[derive(Debug, Clone, Default)]
 pub struct FlutterExtrasOutcome {
-    pub sensitivities: Option<Result<Box<FlutterSensitivities>, String>>,
-    pub boundary: Option<Result<Vec<ConditionResult>, String>>,
+    pub sensitivities: Option<JobResult<Box<FlutterSensitivities>>>,
+    pub boundary: Option<JobResult<Vec<ConditionResult>>>,
 }
 
 /// The kinds of job: each has its own newest request, quiet time and pending generation.
@@ -140,14 +163,14 @@ pub enum Outcome {
     /// The estimates, or the one-line reason there are none.
     Estimate {
         generation: u64,
-        result: Result<Estimates, String>,
+        result: JobResult<Estimates>,
     },
     /// The flutter analysis, or the one-line reason there is none (`baseline`: the answer to
     /// a [`Request::FlutterBaseline`]), and its extras.
     Flutter {
         generation: u64,
         baseline: bool,
-        result: Result<Box<FlutterAnalysis>, String>,
+        result: JobResult<Box<FlutterAnalysis>>,
         extras: FlutterExtrasOutcome,
     },
 }
@@ -182,10 +205,9 @@ fn compute(req: Request) -> Outcome {
         } => {
             let result = Solver::new()
                 .solve(&model, &analysis)
-                .map_err(|e| e.to_string())
+                .map_err(JobError::from)
                 .and_then(|sol| {
-                    estimate::estimate_first(&model, &sol, ESTIMATED_MODES)
-                        .map_err(|e| format!("no error estimate: {e}"))
+                    estimate::estimate_first(&model, &sol, ESTIMATED_MODES).map_err(JobError::from)
                 });
             Outcome::Estimate { generation, result }
         }
@@ -232,14 +254,14 @@ fn compute_extras(
         Some(p) if !p.unstable_from_rest => {
             flutter::sensitivity::flutter_sensitivities(model, solution, &p)
                 .map(Box::new)
-                .map_err(|e| e.to_string())
+                .map_err(JobError::from)
         }
-        _ => Err("no flutter point to differentiate".to_string()),
+        _ => Err(JobError::NoFlutterPoint),
     });
     let boundary = extras.boundary.as_ref().map(|airs| {
         flutter::ModalAero::new(model, solution)
             .and_then(|m| flutter::analyze_conditions(&m, airs))
-            .map_err(|e| e.to_string())
+            .map_err(JobError::from)
     });
     FlutterExtrasOutcome {
         sensitivities,
@@ -247,10 +269,10 @@ fn compute_extras(
     }
 }
 
-fn analyze(model: &Model, solution: &Solution) -> Result<Box<FlutterAnalysis>, String> {
+fn analyze(model: &Model, solution: &Solution) -> JobResult<Box<FlutterAnalysis>> {
     flutter::analyze(model, solution)
         .map(Box::new)
-        .map_err(|e| e.to_string())
+        .map_err(JobError::from)
 }
 
 /// The worker: the newest request of each kind and when it came; runs each once its kind has

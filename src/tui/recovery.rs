@@ -18,8 +18,60 @@
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
+use thiserror::Error;
+
+use crate::error::{FieldError, LoadError, LoadProblem};
 use crate::model::{Follow, MAX_FILE_BYTES, Model, read_regular_file};
+
+/// An I/O error that can be cloned and compared (by its kind and message).
+#[derive(Debug, Clone)]
+pub struct IoFailure(pub Arc<std::io::Error>);
+
+impl PartialEq for IoFailure {
+    fn eq(&self, other: &IoFailure) -> bool {
+        self.0.kind() == other.0.kind() && self.0.to_string() == other.0.to_string()
+    }
+}
+
+impl std::fmt::Display for IoFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+/// Why a recovery file could not be written, removed or read back. One line, naming the file.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum RecoveryError {
+    /// Writing or removing this file failed.
+    #[error("{}: {reason}", .path.display())]
+    Io { path: PathBuf, reason: IoFailure },
+    /// Every place for the file failed, each for its reason.
+    #[error("{}", .0.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; "))]
+    Everywhere(Vec<RecoveryError>),
+    /// There is no place to write the file.
+    #[error("no place to write it (HOME is not set)")]
+    NoPlace,
+    /// The document breaks a rule of the schema, so its text would not read back.
+    #[error("the document is not valid ({0})")]
+    Invalid(FieldError),
+    /// The recovery file found could not be read.
+    #[error("{name}: {problem}")]
+    Unreadable { name: String, problem: LoadProblem },
+    /// The recovery file found does not hold a valid model.
+    #[error("{0}")]
+    NotAModel(LoadError),
+}
+
+impl RecoveryError {
+    fn io(path: &Path, e: std::io::Error) -> RecoveryError {
+        RecoveryError::Io {
+            path: path.to_path_buf(),
+            reason: IoFailure(Arc::new(e)),
+        }
+    }
+}
 
 /// The end of every recovery file's name.
 pub const SUFFIX: &str = ".wingmodes-recovery";
@@ -53,7 +105,7 @@ pub struct RecoveryFile {
 pub struct Found {
     pub path: PathBuf,
     /// The document it holds, validated; or why it cannot be used.
-    pub model: Result<Model, String>,
+    pub model: Result<Model, RecoveryError>,
     /// "written 3 min ago by process 1234 (still running)".
     pub about: String,
 }
@@ -183,14 +235,14 @@ impl RecoveryFile {
 
     /// Remove one recovery file (a link there is removed itself), unless another running
     /// workbench wrote it.
-    pub fn remove_file(&self, path: &Path) -> Result<(), String> {
+    pub fn remove_file(&self, path: &Path) -> Result<(), RecoveryError> {
         if held_by_another(path).is_some() {
             return Ok(());
         }
         match fs::remove_file(path) {
             Ok(()) => Ok(()),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
-            Err(e) => Err(format!("{}: {e}", path.display())),
+            Err(e) => Err(RecoveryError::io(path, e)),
         }
     }
 
@@ -199,7 +251,7 @@ impl RecoveryFile {
     /// model) is left to it; when both are, the text goes to this process's own name beside
     /// the first place (`….wingmodes-recovery.PID`), which reopening does not offer but the
     /// exit line names. Returns where it went.
-    pub fn write(&self, model: &Model) -> Result<PathBuf, String> {
+    pub fn write(&self, model: &Model) -> Result<PathBuf, RecoveryError> {
         let text = self.text(model);
         let mut errors = Vec::new();
         let mut held = Vec::new();
@@ -210,7 +262,7 @@ impl RecoveryFile {
             }
             match write_atomically(place, &text) {
                 Ok(()) => return Ok(place.to_path_buf()),
-                Err(e) => errors.push(format!("{}: {e}", place.display())),
+                Err(e) => errors.push(RecoveryError::io(place, e)),
             }
         }
         if !held.is_empty()
@@ -218,13 +270,13 @@ impl RecoveryFile {
         {
             match write_atomically(&own, &text) {
                 Ok(()) => return Ok(own),
-                Err(e) => errors.push(format!("{}: {e}", own.display())),
+                Err(e) => errors.push(RecoveryError::io(&own, e)),
             }
         }
         if errors.is_empty() {
-            errors.push("no place to write it (HOME is not set)".into());
+            return Err(RecoveryError::NoPlace);
         }
-        Err(errors.join("; "))
+        Err(RecoveryError::Everywhere(errors))
     }
 
     /// This process's own name for the recovery file, used when another running workbench
@@ -238,7 +290,7 @@ impl RecoveryFile {
 
     /// Remove this subject's recovery files (in every place; a link there is removed itself),
     /// except one that another running workbench wrote.
-    pub fn remove(&self) -> Result<(), String> {
+    pub fn remove(&self) -> Result<(), RecoveryError> {
         let mut errors = Vec::new();
         for p in self.places().map(Path::to_path_buf).chain(self.own_place()) {
             if held_by_another(&p).is_some() {
@@ -247,13 +299,13 @@ impl RecoveryFile {
             match fs::remove_file(&p) {
                 Ok(()) => {}
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(e) => errors.push(format!("{}: {e}", p.display())),
+                Err(e) => errors.push(RecoveryError::io(&p, e)),
             }
         }
         if errors.is_empty() {
             Ok(())
         } else {
-            Err(errors.join("; "))
+            Err(RecoveryError::Everywhere(errors))
         }
     }
 
@@ -305,12 +357,15 @@ fn owned_by_me(_: &fs::Metadata) -> bool {
 pub fn read(path: &Path) -> Found {
     let name = path.display().to_string();
     let (model, about) = match read_regular_file(path, Follow::No) {
-        Err(e) => (Err(format!("{name}: {e}")), String::new()),
+        Err(problem) => (
+            Err(RecoveryError::Unreadable { name, problem }),
+            String::new(),
+        ),
         Ok((bytes, modified)) => {
             let text = String::from_utf8_lossy(&bytes);
             let about = describe(&text, modified);
             (
-                Model::from_yaml_str(&text, &name).map_err(|e| e.to_string()),
+                Model::from_yaml_str(&text, &name).map_err(RecoveryError::NotAModel),
                 about,
             )
         }

@@ -13,9 +13,9 @@ use crate::error::{IoReason, LoadError};
 use crate::model::{
     Expect, LoadedModel, SaveOutcome, load_for_edit, read_source, save, save_as_target, save_text,
 };
-use crate::tui::app::export::Export;
+use crate::tui::app::export::{Export, ExportError};
 use crate::tui::app::{App, Effect, RecoveryOffer};
-use crate::tui::recovery::{self, RecoveryFile, Subject};
+use crate::tui::recovery::{self, RecoveryError, RecoveryFile, Subject};
 
 /// How a session ended.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -31,14 +31,14 @@ pub enum Exit {
 }
 
 /// What [`guard`] did about the unsaved edits.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Kept {
     /// Nothing needed keeping (no unsaved edits).
     Nothing,
     /// Written to this recovery file.
     Written(PathBuf),
     /// Could not be written: why.
-    Failed(String),
+    Failed(RecoveryError),
 }
 
 /// The disk side of one workbench session.
@@ -133,7 +133,7 @@ impl Session {
         }
         let doc = app.document();
         if let Err(e) = doc.validate() {
-            return Kept::Failed(format!("the document is not valid ({e})"));
+            return Kept::Failed(RecoveryError::Invalid(e));
         }
         match self.recovery.write(&doc) {
             Ok(p) => {
@@ -305,9 +305,11 @@ pub fn perform(app: &mut App, session: &mut Session, effect: Effect) -> Effect {
 
 /// Write an export's files under the first names none of which exists, each atomically and
 /// never over a file (one that appears meanwhile stops the export, with its name).
-fn write_export(export: &Export) -> Result<Vec<PathBuf>, String> {
-    let dir = std::fs::canonicalize(&export.dir)
-        .map_err(|e| format!("{}: {}", export.dir.display(), IoReason::of(&e)))?;
+fn write_export(export: &Export) -> Result<Vec<PathBuf>, ExportError> {
+    let dir = std::fs::canonicalize(&export.dir).map_err(|e| ExportError::Folder {
+        dir: export.dir.clone(),
+        reason: IoReason::of(&e),
+    })?;
     let export = Export {
         dir,
         ..export.clone()
@@ -317,12 +319,9 @@ fn write_export(export: &Export) -> Result<Vec<PathBuf>, String> {
         match save(path, &file.text, Expect::New) {
             Ok(SaveOutcome::Saved(_)) => {}
             Ok(_) => {
-                return Err(format!(
-                    "{} appeared meanwhile (not replaced)",
-                    path.display()
-                ));
+                return Err(ExportError::Appeared(path.clone()));
             }
-            Err(e) => return Err(e.to_string()),
+            Err(e) => return Err(ExportError::Save(e)),
         }
     }
     Ok(paths)

@@ -29,7 +29,7 @@ use std::path::PathBuf;
 use serde_json::{Value as Json, json};
 
 use super::state::App;
-pub use super::types::{Export, ExportFile};
+pub use super::types::{Export, ExportError, ExportFile};
 use crate::model::EMBEDDED_NAME;
 use crate::solver::Mode;
 
@@ -82,7 +82,7 @@ fn baseline_match(app: &App, i: usize) -> BaselineMatch {
 fn estimates_state(app: &App) -> String {
     match app.estimates() {
         Some((Ok(_), true)) => "current".into(),
-        Some((Err(why), true)) => why.clone(),
+        Some((Err(why), true)) => why.to_string(),
         Some((_, false)) | None => "pending".into(),
     }
 }

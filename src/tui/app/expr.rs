@@ -5,6 +5,8 @@
 
 use std::fmt;
 
+use thiserror::Error;
+
 /// A parsed edit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum EditExpr {
@@ -84,13 +86,30 @@ fn number(t: &str) -> Option<f64> {
     t.parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
+/// Why what was typed is not an edit (each message quotes it).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum ExprError {
+    /// Only blanks.
+    #[error("nothing typed ({SYNTAX})")]
+    Empty,
+    /// Not a number, nor one of the four relative forms of one.
+    #[error("'{0}' is not a number ({SYNTAX})")]
+    NotANumber(String),
+    /// `/0`.
+    #[error("'{0}' divides by zero")]
+    DividesByZero(String),
+    /// `x%` without its sign.
+    #[error("'{0}': a percentage needs its sign, +x% or -x% (a plain number sets the value)")]
+    UnsignedPercent(String),
+}
+
 /// Parse what was typed (surrounding blanks ignored).
-pub fn parse(text: &str) -> Result<EditExpr, String> {
+pub fn parse(text: &str) -> Result<EditExpr, ExprError> {
     let t = text.trim();
     if t.is_empty() {
-        return Err(format!("nothing typed ({SYNTAX})"));
+        return Err(ExprError::Empty);
     }
-    let not_a_number = || format!("'{t}' is not a number ({SYNTAX})");
+    let not_a_number = || ExprError::NotANumber(t.to_string());
     if let Some(rest) = t.strip_prefix('*') {
         let x = number(rest).ok_or_else(not_a_number)?;
         return Ok(EditExpr::Times(x));
@@ -98,7 +117,7 @@ pub fn parse(text: &str) -> Result<EditExpr, String> {
     if let Some(rest) = t.strip_prefix('/') {
         let x = number(rest).ok_or_else(not_a_number)?;
         if x == 0.0 {
-            return Err(format!("'{t}' divides by zero"));
+            return Err(ExprError::DividesByZero(t.to_string()));
         }
         return Ok(EditExpr::Divide(x));
     }
@@ -107,9 +126,7 @@ pub fn parse(text: &str) -> Result<EditExpr, String> {
             Some('+') => 1.0,
             Some('-') => -1.0,
             _ => {
-                return Err(format!(
-                    "'{t}': a percentage needs its sign, +x% or -x% (a plain number sets the value)"
-                ));
+                return Err(ExprError::UnsignedPercent(t.to_string()));
             }
         };
         let p = number(&rest[1..]).ok_or_else(not_a_number)?;
@@ -169,11 +186,16 @@ mod tests {
             "*inf",
             "e5",
         ] {
-            let e = parse(t).unwrap_err();
+            let e = parse(t).unwrap_err().to_string();
             assert!(!e.contains('\n'), "{t}: {e}");
         }
-        assert!(parse("/0").unwrap_err().contains("divides by zero"));
-        assert!(parse("10%").unwrap_err().contains("+x%"));
-        assert!(parse("abc").unwrap_err().contains("*x"));
+        assert!(
+            parse("/0")
+                .unwrap_err()
+                .to_string()
+                .contains("divides by zero")
+        );
+        assert!(parse("10%").unwrap_err().to_string().contains("+x%"));
+        assert!(parse("abc").unwrap_err().to_string().contains("*x"));
     }
 }

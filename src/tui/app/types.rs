@@ -6,8 +6,10 @@
 
 use std::path::{Path, PathBuf};
 
+use thiserror::Error;
 use tui_input::Input;
 
+use crate::error::{IoReason, SaveError};
 use crate::model::{Field, Model, PointMass, Station};
 use crate::solver::Analysis;
 use crate::tui::keymap;
@@ -228,4 +230,18 @@ impl Export {
             .find(|ps| !ps.iter().any(|p| exists(p)))
             .unwrap_or_default()
     }
+}
+
+/// Why an export was not written (the disk side raises it, the status bar shows it).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ExportError {
+    /// The folder to export into cannot be reached.
+    #[error("{}: {reason}", .dir.display())]
+    Folder { dir: PathBuf, reason: IoReason },
+    /// A file of the chosen names was created by someone else while the export ran.
+    #[error("{} appeared meanwhile (not replaced)", .0.display())]
+    Appeared(PathBuf),
+    /// A file could not be written.
+    #[error("{0}")]
+    Save(#[from] SaveError),
 }

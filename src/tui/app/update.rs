@@ -25,8 +25,8 @@ pub fn handle_key(app: &mut App, key: Key) -> Effect {
     match action_for(app, key) {
         Some(action) => update(app, action),
         None => {
-            if matches!(app.mode, InputMode::Normal) {
-                app.message = None;
+            if matches!(app.view.mode, InputMode::Normal) {
+                app.view.message = None;
             }
             Effect::None
         }
@@ -40,7 +40,7 @@ pub const EXPORT_WAIT: std::time::Duration = std::time::Duration::from_secs(3);
 /// Apply one action. Pure apart from the returned effect. The status message is about the
 /// last action: every action clears it first (and may set its own).
 pub fn update(app: &mut App, action: Action) -> Effect {
-    app.message = None;
+    app.view.message = None;
     let effect = act(app, action);
     app.refresh_derived();
     effect
@@ -50,21 +50,21 @@ fn act(app: &mut App, action: Action) -> Effect {
     match action {
         Action::Move(d) => move_cursor(app, d),
         Action::NextPanel => {
-            app.visual = None;
-            app.focus = app.focus.next()
+            app.view.visual = None;
+            app.view.focus = app.view.focus.next()
         }
         Action::PrevPanel => {
-            app.visual = None;
-            app.focus = app.focus.prev()
+            app.view.visual = None;
+            app.view.focus = app.view.focus.prev()
         }
         Action::Edit => open_edit(app),
         Action::Scale(f) => scale(app, f),
-        Action::Insert => match app.focus {
+        Action::Insert => match app.view.focus {
             Panel::Stations => insert_station(app),
             Panel::Airplane => add_point_mass(app),
             Panel::Modes => app.info("i and d add and delete rows in Stations and Airplane (Tab)"),
         },
-        Action::Delete => match app.focus {
+        Action::Delete => match app.view.focus {
             Panel::Stations => delete_station(app),
             Panel::Airplane => delete_point_mass(app),
             Panel::Modes => app.info("i and d add and delete rows in Stations and Airplane (Tab)"),
@@ -82,7 +82,7 @@ fn act(app: &mut App, action: Action) -> Effect {
             }
         }
         Action::Scroll(d) => {
-            if let InputMode::Help { scroll } = &mut app.mode {
+            if let InputMode::Help { scroll } = &mut app.view.mode {
                 let last = crate::tui::keymap::help_lines().len().saturating_sub(1) as i32;
                 *scroll = (*scroll as i32 + d as i32).clamp(0, last) as u16;
             }
@@ -90,7 +90,7 @@ fn act(app: &mut App, action: Action) -> Effect {
         Action::CycleCase => cycle(app, |a| a.case = a.case.next(), "case"),
         Action::CycleCoupling => cycle(app, |a| a.coupling = a.coupling.next(), "coupling"),
         Action::CycleBasis => {
-            let mut a = app.analysis;
+            let mut a = app.doc.analysis;
             a.basis = a.basis.next();
             match app.set_analysis(a) {
                 Ok(()) => app.info(format!("basis: {}", a.basis)),
@@ -109,8 +109,8 @@ fn act(app: &mut App, action: Action) -> Effect {
             app.set_flutter_baseline();
         }
         Action::ToggleSensitivity => {
-            app.show_sensitivity = !app.show_sensitivity;
-            app.info(match (app.show_sensitivity, app.flutter_shown()) {
+            app.view.show_sensitivity = !app.view.show_sensitivity;
+            app.info(match (app.view.show_sensitivity, app.flutter_shown()) {
                 (true, true) => {
                     "sensitivities: (p/V)(dV/dp) of the flutter speed, for the column under the cursor and on the Airplane rows"
                 }
@@ -120,41 +120,42 @@ fn act(app: &mut App, action: Action) -> Effect {
                 (false, _) => "sensitivities hidden",
             });
             app.request_flutter_extras();
-            app.col = app.col.min(fields::station_columns(app) - 1);
+            app.view.col = app.view.col.min(fields::station_columns(app) - 1);
         }
         Action::Undo => travel(app, true),
         Action::Redo => travel(app, false),
         Action::Save => return save(app),
         Action::SaveAs => {
             let start = app
+                .doc
                 .path
                 .as_ref()
                 .map(|p| p.display().to_string())
                 .unwrap_or_else(|| "wing.yaml".into());
-            app.mode = InputMode::SaveAs {
+            app.view.mode = InputMode::SaveAs {
                 input: Input::new(start),
                 replace: true,
             };
         }
         Action::Quit => {
             if app.modified() {
-                app.mode = InputMode::ConfirmQuit;
+                app.view.mode = InputMode::ConfirmQuit;
             } else {
                 return Effect::Quit;
             }
         }
         Action::QuitNow => return Effect::Quit,
         Action::SaveAndQuit => {
-            app.mode = InputMode::Normal;
-            app.quit_after_save = true;
+            app.view.mode = InputMode::Normal;
+            app.doc.quit_after_save = true;
             return save(app);
         }
-        Action::Help => app.mode = InputMode::Help { scroll: 0 },
-        Action::ToggleUnits => app.show_rad = !app.show_rad,
+        Action::Help => app.view.mode = InputMode::Help { scroll: 0 },
+        Action::ToggleUnits => app.view.show_rad = !app.view.show_rad,
         Action::ToggleFlutter => {
             app.toggle_flutter();
             app.request_flutter_extras();
-            app.col = app.col.min(fields::station_columns(app) - 1);
+            app.view.col = app.view.col.min(fields::station_columns(app) - 1);
         }
         Action::ToggleBoundary => app.toggle_boundary(),
         Action::Input(req) => input(app, req),
@@ -162,26 +163,26 @@ fn act(app: &mut App, action: Action) -> Effect {
         Action::Cancel => cancel(app),
         Action::Overwrite => {
             if let InputMode::Overwrite { path } | InputMode::ChangedOnDisk { path, .. } =
-                std::mem::replace(&mut app.mode, InputMode::Normal)
+                std::mem::replace(&mut app.view.mode, InputMode::Normal)
             {
                 return Effect::Overwrite(path);
             }
         }
         Action::Reload => {
-            if let InputMode::ChangedOnDisk { path, .. } = &app.mode {
-                app.mode = InputMode::ConfirmReload { path: path.clone() };
+            if let InputMode::ChangedOnDisk { path, .. } = &app.view.mode {
+                app.view.mode = InputMode::ConfirmReload { path: path.clone() };
             }
         }
         Action::ConfirmReload => {
             if let InputMode::ConfirmReload { path } =
-                std::mem::replace(&mut app.mode, InputMode::Normal)
+                std::mem::replace(&mut app.view.mode, InputMode::Normal)
             {
                 return Effect::Reload(path);
             }
         }
         Action::Recover => app.recover(),
         Action::Compare => {
-            app.mode = InputMode::Compare {
+            app.view.mode = InputMode::Compare {
                 lines: app.compare_lines(),
             }
         }
@@ -192,20 +193,20 @@ fn act(app: &mut App, action: Action) -> Effect {
 
 /// Close a prompt or question: nothing changes (the compare view goes back to its question).
 fn cancel(app: &mut App) {
-    let was = std::mem::replace(&mut app.mode, InputMode::Normal);
+    let was = std::mem::replace(&mut app.view.mode, InputMode::Normal);
     match was {
-        InputMode::Compare { .. } => app.mode = InputMode::Recover,
-        InputMode::Normal if app.visual.is_some() => {
-            app.visual = None;
+        InputMode::Compare { .. } => app.view.mode = InputMode::Recover,
+        InputMode::Normal if app.view.visual.is_some() => {
+            app.view.visual = None;
             app.info("selection ended");
         }
         InputMode::Overwrite { .. }
         | InputMode::ChangedOnDisk { .. }
         | InputMode::ConfirmReload { .. } => {
-            app.quit_after_save = false;
+            app.doc.quit_after_save = false;
             app.info("not saved (the edits stay; w saves them under another name)");
         }
-        _ => app.quit_after_save = false,
+        _ => app.doc.quit_after_save = false,
     }
 }
 
@@ -215,26 +216,26 @@ fn cancel(app: &mut App) {
 /// (a paste is never read as keys).
 pub fn paste(app: &mut App, text: &str) {
     if let InputMode::Edit { input, replace, .. } | InputMode::SaveAs { input, replace } =
-        &mut app.mode
+        &mut app.view.mode
         && *replace
     {
         // The prefilled value is selected: a paste replaces it.
         *replace = false;
         input.handle(InputRequest::DeleteLine);
     }
-    if let InputMode::Rename { input, replace, .. } = &mut app.mode
+    if let InputMode::Rename { input, replace, .. } = &mut app.view.mode
         && *replace
     {
         *replace = false;
         input.handle(InputRequest::DeleteLine);
     }
-    if matches!(app.mode, InputMode::Normal) && app.focus == Panel::Stations {
+    if matches!(app.view.mode, InputMode::Normal) && app.view.focus == Panel::Stations {
         paste_rows(app, text);
         return;
     }
     let (InputMode::Edit { input, .. }
     | InputMode::SaveAs { input, .. }
-    | InputMode::Rename { input, .. }) = &mut app.mode
+    | InputMode::Rename { input, .. }) = &mut app.view.mode
     else {
         let n = text.chars().count();
         app.error(format!(
@@ -265,7 +266,7 @@ pub fn paste(app: &mut App, text: &str) {
 
 /// The selected station rows, when the focus is on Stations and a selection is being made.
 fn selected_rows(app: &App) -> Option<(usize, usize)> {
-    (app.focus == Panel::Stations)
+    (app.view.focus == Panel::Stations)
         .then(|| app.selection())
         .flatten()
 }
@@ -283,7 +284,7 @@ fn open_edit(app: &mut App) {
     match app.current_target() {
         Some(t) => {
             let text = num(app.value_of(t));
-            app.mode = InputMode::Edit {
+            app.view.mode = InputMode::Edit {
                 target: t,
                 input: Input::new(text),
                 replace: true,
@@ -313,7 +314,7 @@ fn apply_edit(app: &mut App, target: Field, rows: Option<(usize, usize)>, e: Edi
             } else {
                 format!("{name} = {e} ({n} rows)")
             };
-            if !app.edit(&what, Change::Values(cells)) && app.message.is_none() {
+            if !app.edit(&what, Change::Values(cells)) && app.view.message.is_none() {
                 app.info(format!(
                     "{name}: nothing changed (every value stays as it is)"
                 ));
@@ -321,7 +322,7 @@ fn apply_edit(app: &mut App, target: Field, rows: Option<(usize, usize)>, e: Edi
         }
         _ => {
             let old = app.value_of(target);
-            let name = fields::describe(target, &app.model);
+            let name = fields::describe(target, &app.doc.model);
             if e.is_relative() && old == 0.0 {
                 app.error(format!(
                     "{name} is 0, so {e} keeps it 0 (type a number to set it)"
@@ -346,7 +347,7 @@ fn apply_edit(app: &mut App, target: Field, rows: Option<(usize, usize)>, e: Edi
                     old,
                     new,
                 },
-            ) && app.message.is_none()
+            ) && app.view.message.is_none()
             {
                 app.info(format!("{name} = {}: nothing changed", num(old)));
             }
@@ -389,19 +390,19 @@ fn scale(app: &mut App, f: f64) {
 }
 
 fn select_mode(app: &mut App, n: usize) {
-    let count = app.solution.as_ref().map_or(0, |s| s.modes().len());
+    let count = app.results.solution.as_ref().map_or(0, |s| s.modes().len());
     if n >= 1 && n <= count {
-        app.selected = n - 1;
+        app.view.selected = n - 1;
     } else {
         app.error(format!("there is no mode {n} ({count} modes)"));
     }
 }
 
 fn save(app: &mut App) -> Effect {
-    match app.path.clone() {
+    match app.doc.path.clone() {
         Some(p) => Effect::Save(p),
         None => {
-            app.mode = InputMode::SaveAs {
+            app.view.mode = InputMode::SaveAs {
                 input: Input::new("wing.yaml".into()),
                 replace: true,
             };
@@ -413,7 +414,7 @@ fn save(app: &mut App) -> Effect {
 
 /// Undo (`back`) or redo one change (a selection ends: the rows may have moved).
 fn travel(app: &mut App, back: bool) {
-    app.visual = None;
+    app.view.visual = None;
     let text = match (app.travel(back), back) {
         (true, true) => "undone",
         (true, false) => "redone",
@@ -431,23 +432,25 @@ fn move_cursor(app: &mut App, d: Dir) {
             (v + 1).min(len.saturating_sub(1))
         }
     };
-    match app.focus {
+    match app.view.focus {
         Panel::Stations => match d {
-            Dir::Up | Dir::Down => app.row = step(app.row, d == Dir::Up, app.model.stations.len()),
+            Dir::Up | Dir::Down => {
+                app.view.row = step(app.view.row, d == Dir::Up, app.doc.model.stations.len())
+            }
             Dir::Left | Dir::Right => {
-                app.col = step(app.col, d == Dir::Left, fields::station_columns(app))
+                app.view.col = step(app.view.col, d == Dir::Left, fields::station_columns(app))
             }
         },
         Panel::Airplane => {
             if matches!(d, Dir::Up | Dir::Down) {
-                let len = fields::airplane_fields(&app.model).len();
-                app.air_row = step(app.air_row, d == Dir::Up, len);
+                let len = fields::airplane_fields(&app.doc.model).len();
+                app.view.air_row = step(app.view.air_row, d == Dir::Up, len);
             }
         }
         Panel::Modes => {
             if matches!(d, Dir::Up | Dir::Down) {
-                let len = app.solution.as_ref().map_or(0, |s| s.modes().len());
-                app.selected = step(app.selected, d == Dir::Up, len);
+                let len = app.results.solution.as_ref().map_or(0, |s| s.modes().len());
+                app.view.selected = step(app.view.selected, d == Dir::Up, len);
             }
         }
     }
@@ -455,19 +458,19 @@ fn move_cursor(app: &mut App, d: Dir) {
 
 /// `V`: start a selection of station rows at the cursor, or end the one being made.
 fn visual(app: &mut App) {
-    if app.focus != Panel::Stations {
+    if app.view.focus != Panel::Stations {
         app.info("V selects station rows: Tab to Stations first");
         return;
     }
-    if app.visual.take().is_some() {
+    if app.view.visual.take().is_some() {
         app.info("selection ended");
         return;
     }
-    app.visual = Some(app.row);
-    let q = fields::station_column(app.col);
+    app.view.visual = Some(app.view.row);
+    let q = fields::station_column(app.view.col);
     app.info(format!(
         "selecting stations from row {}: move to extend; Enter, + and - act on the {} column of every selected row; V or Esc ends",
-        app.row,
+        app.view.row,
         q.name()
     ));
 }
@@ -475,12 +478,12 @@ fn visual(app: &mut App) {
 /// `t`: split the station under the cursor into a step, two rows at its x with its values;
 /// the cursor goes to the outboard one, which describes the wing from there out.
 fn split_station(app: &mut App) {
-    if app.focus != Panel::Stations {
+    if app.view.focus != Panel::Stations {
         app.info("t splits a station into a step: Tab to Stations first");
         return;
     }
-    app.visual = None;
-    let (index, row) = match app.model.step_station(app.row) {
+    app.view.visual = None;
+    let (index, row) = match app.doc.model.step_station(app.view.row) {
         Ok(step) => step,
         Err(e) => {
             app.error(format!("refused: {e}"));
@@ -493,14 +496,14 @@ fn split_station(app: &mut App) {
         num(row.x),
     );
     if app.edit(&what, Change::InsertStation { index, row }) {
-        app.row = index;
+        app.view.row = index;
     }
 }
 
 /// `i` in Airplane: add a small point mass at mid-span ([`crate::model::Model::new_point_mass`]).
 fn add_point_mass(app: &mut App) {
-    let pm = app.model.new_point_mass();
-    let index = app.model.point_masses.len();
+    let pm = app.doc.model.new_point_mass();
+    let index = app.doc.model.point_masses.len();
     let what = format!(
         "added point mass {} at x/L = {} with mass {} (1 % of the wing's), me = Im = 0: edit its rows",
         pm.name,
@@ -509,11 +512,11 @@ fn add_point_mass(app: &mut App) {
     );
     if app.edit(&what, Change::InsertPointMass { index, mass: pm }) {
         let field = Field::PointMass(index, PointMassField::Mass);
-        if let Some(row) = fields::airplane_fields(&app.model)
+        if let Some(row) = fields::airplane_fields(&app.doc.model)
             .iter()
             .position(|&f| f == field)
         {
-            app.air_row = row;
+            app.view.air_row = row;
         }
     }
 }
@@ -521,7 +524,7 @@ fn add_point_mass(app: &mut App) {
 /// `N` in Airplane: rename the point mass under the cursor (the edit prompt, prefilled with
 /// the name, selected).
 fn rename(app: &mut App) {
-    let target = if app.focus == Panel::Airplane {
+    let target = if app.view.focus == Panel::Airplane {
         app.current_target()
     } else {
         None
@@ -530,14 +533,14 @@ fn rename(app: &mut App) {
         app.error("N renames the point mass under the cursor in Airplane (Tab to it, then a row of the mass)");
         return;
     };
-    let name = match app.model.point_mass(index) {
+    let name = match app.doc.model.point_mass(index) {
         Ok(p) => p.name.clone(),
         Err(e) => {
             app.error(format!("refused: {e}"));
             return;
         }
     };
-    app.mode = InputMode::Rename {
+    app.view.mode = InputMode::Rename {
         index,
         input: Input::new(name),
         replace: true,
@@ -558,7 +561,11 @@ fn paste_rows(app: &mut App, text: &str) {
             return;
         }
     };
-    let merged = match app.model.merge_station_rows(&table.columns, &table.rows) {
+    let merged = match app
+        .doc
+        .model
+        .merge_station_rows(&table.columns, &table.rows)
+    {
         Ok(m) => m,
         Err(e) => {
             app.error(format!("refused the paste: {e}"));
@@ -571,7 +578,7 @@ fn paste_rows(app: &mut App, text: &str) {
         merged.replaced,
         merged.inserted
     );
-    let old = app.model.stations.clone();
+    let old = app.doc.model.stations.clone();
     app.edit(
         &what,
         Change::Stations {
@@ -589,7 +596,7 @@ fn delete_point_mass(app: &mut App) {
         );
         return;
     };
-    let mass = match app.model.point_mass(i) {
+    let mass = match app.doc.model.point_mass(i) {
         Ok(p) => p.clone(),
         Err(e) => {
             app.error(format!("refused: {e}"));
@@ -598,18 +605,18 @@ fn delete_point_mass(app: &mut App) {
     };
     let what = format!(
         "deleted point mass {} at x/L = {} (u brings it back)",
-        fields::point_mass_name(&app.model, i),
+        fields::point_mass_name(&app.doc.model, i),
         num(mass.x)
     );
     if app.edit(&what, Change::DeletePointMass { index: i, mass }) {
-        let len = fields::airplane_fields(&app.model).len();
-        app.air_row = app.air_row.min(len.saturating_sub(1));
+        let len = fields::airplane_fields(&app.doc.model).len();
+        app.view.air_row = app.view.air_row.min(len.saturating_sub(1));
     }
 }
 
 fn insert_station(app: &mut App) {
-    app.visual = None;
-    let (index, row) = match app.model.midpoint_station(app.row) {
+    app.view.visual = None;
+    let (index, row) = match app.doc.model.midpoint_station(app.view.row) {
         Ok(new) => new,
         Err(e) => {
             app.error(e.to_string());
@@ -618,14 +625,14 @@ fn insert_station(app: &mut App) {
     };
     let what = format!("inserted station at x/L = {:.4}", row.x);
     if app.edit(&what, Change::InsertStation { index, row }) {
-        app.row = index;
+        app.view.row = index;
     }
 }
 
 fn delete_station(app: &mut App) {
-    app.visual = None;
-    let r = app.row;
-    let row = match app.model.deletable_station(r) {
+    app.view.visual = None;
+    let r = app.view.row;
+    let row = match app.doc.model.deletable_station(r) {
         Ok(row) => row,
         Err(e) => {
             app.error(e.to_string());
@@ -634,13 +641,13 @@ fn delete_station(app: &mut App) {
     };
     let what = format!("deleted station at x/L = {:.4}", row.x);
     if app.edit(&what, Change::DeleteStation { index: r, row }) {
-        app.row = r.min(app.model.stations.len().saturating_sub(1));
+        app.view.row = r.min(app.doc.model.stations.len().saturating_sub(1));
     }
 }
 
 /// Step the case or coupling forward, skipping settings that cannot be solved (with the reason).
 fn cycle(app: &mut App, step: impl Fn(&mut Analysis), what: &str) {
-    let mut a = app.analysis;
+    let mut a = app.doc.analysis;
     let mut skipped = Vec::new();
     for _ in 0..2 {
         step(&mut a);
@@ -667,7 +674,7 @@ fn cycle(app: &mut App, step: impl Fn(&mut Analysis), what: &str) {
 }
 
 fn change_terms(app: &mut App, delta: i8, bending: bool) {
-    let mut a = app.analysis;
+    let mut a = app.doc.analysis;
     let v = if bending {
         &mut a.bending_modes
     } else {
@@ -692,7 +699,7 @@ fn change_terms(app: &mut App, delta: i8, bending: bool) {
 /// typed character replaces it, a deletion clears it (`Ctrl-y` brings it back), and a
 /// movement keeps it for editing.
 fn input(app: &mut App, req: InputRequest) {
-    match &mut app.mode {
+    match &mut app.view.mode {
         InputMode::Edit { input, replace, .. }
         | InputMode::SaveAs { input, replace }
         | InputMode::Rename { input, replace, .. } => {
@@ -724,7 +731,7 @@ fn input(app: &mut App, req: InputRequest) {
 }
 
 fn accept(app: &mut App) -> Effect {
-    match std::mem::replace(&mut app.mode, InputMode::Normal) {
+    match std::mem::replace(&mut app.view.mode, InputMode::Normal) {
         InputMode::Edit {
             target,
             input,
@@ -737,7 +744,7 @@ fn accept(app: &mut App) -> Effect {
                 Err(why) => {
                     let name = match (target, rows) {
                         (Field::Station(_, q), Some((a, b))) => rows_name(a, b, q),
-                        _ => fields::describe(target, &app.model),
+                        _ => fields::describe(target, &app.doc.model),
                     };
                     app.error(format!("refused: {name}: {why}"))
                 }
@@ -745,12 +752,18 @@ fn accept(app: &mut App) -> Effect {
         }
         InputMode::Rename { index, input, .. } => {
             let new = input.value().trim().to_string();
-            let Some(old) = app.model.point_masses.get(index).map(|p| p.name.clone()) else {
+            let Some(old) = app
+                .doc
+                .model
+                .point_masses
+                .get(index)
+                .map(|p| p.name.clone())
+            else {
                 return Effect::None;
             };
             let what = format!(
                 "point mass {} renamed {new:?}",
-                fields::point_mass_name(&app.model, index)
+                fields::point_mass_name(&app.doc.model, index)
             );
             if old == new {
                 app.info("the name is unchanged");
@@ -762,7 +775,7 @@ fn accept(app: &mut App) -> Effect {
             let text = input.value().trim().to_string();
             if text.is_empty() {
                 app.error("give a file name");
-                app.mode = InputMode::SaveAs {
+                app.view.mode = InputMode::SaveAs {
                     input,
                     replace: false,
                 };
@@ -770,7 +783,7 @@ fn accept(app: &mut App) -> Effect {
                 return Effect::SaveAs(text);
             }
         }
-        other => app.mode = other,
+        other => app.view.mode = other,
     }
     Effect::None
 }
