@@ -4,7 +4,7 @@
 //! variant of [`Request`] and of [`Outcome`] and an arm of [`compute`].
 //!
 //! In the terminal the outcome wakes the loop through the app's [`Waker`] (`tui::event`): the
-//! closure it hands over takes the outcomes on the loop's thread, and the loop redraws (so the
+//! loop has the app take the outcomes on the loop's thread, and redraws (so the
 //! loop itself still blocks, with no CPU while idle). Headless (`render`, tests, benchmarks)
 //! there is no waker, and whoever needs the outcome waits for it ([`Background::wait`];
 //! `render` does, so its frames are deterministic).
@@ -44,7 +44,6 @@ use crate::flutter::{self, Air, ConditionResult, FlutterAnalysis, FlutterError};
 pub const ESTIMATED_MODES: usize = 12;
 use crate::model::Model;
 use crate::solver::{Analysis, Solution, Solver};
-use crate::tui::app::Effect;
 use crate::tui::event::Waker;
 
 /// Why a background job has no result: one line, shown where the result would be.
@@ -313,10 +312,7 @@ fn work(requests: Receiver<Request>, outcomes: Sender<Outcome>, shared: Arc<Mute
                 .unwrap_or_else(|e| e.into_inner().clone());
             if let Some(w) = wake {
                 // The loop takes the outcome on its own thread and redraws.
-                w.wake(|app| {
-                    app.receive_background();
-                    Effect::None
-                });
+                w.wake();
             }
             continue;
         }

@@ -5,17 +5,16 @@
 //!
 //! # Waking the loop from a background job
 //!
-//! Work that must not block a key (a long computation) runs on its own thread and hands its
-//! result back through a [`Waker`]: the loop (`terminal.rs`) sets one on the [`App`] before it
-//! starts ([`App::set_waker`]); a job takes a clone ([`App::waker`]) and, when done, calls
-//! [`Waker::wake`] with a closure that applies the result to the app. The loop runs the
-//! closure on its own thread ([`LoopEvent::Background`]), carries out the [`Effect`] it
-//! returns and redraws. Headless (`render`, tests) there is no waker: a job there runs to the
-//! end on the calling thread instead.
+//! Work that must not block a key (a long computation) runs on the background worker
+//! (`tui::background`), which keeps its outcomes until the app takes them. The loop
+//! (`terminal.rs`) hands the app a [`Waker`] before it starts (`App::set_waker`); the worker
+//! calls [`Waker::wake`] once an outcome is ready, and the loop, woken on its own thread
+//! ([`LoopEvent::Background`]), has the app take the outcomes (`App::receive_background`) and
+//! redraws. Headless (`render`, tests) there is no waker: whoever needs an outcome waits for
+//! it. Nothing here knows the app, so the app and the worker can both hold a waker.
 
 use std::sync::mpsc::Sender;
 
-use crate::tui::app::{App, Effect};
 use crate::tui::input::Key;
 
 /// An input of the terminal, in the workbench's terms.
@@ -28,9 +27,6 @@ pub enum Input {
     Redraw,
 }
 
-/// A result to apply on the loop's thread.
-pub type Background = Box<dyn FnOnce(&mut App) -> Effect + Send>;
-
 /// One thing the loop wakes up for.
 pub enum LoopEvent {
     /// Inputs read together (everything the terminal had ready).
@@ -39,8 +35,8 @@ pub enum LoopEvent {
     InputEnded(String),
     /// SIGHUP, SIGTERM, SIGINT or SIGQUIT (the number).
     Signal(i32),
-    /// A background job's result.
-    Background(Background),
+    /// A background job's outcome is ready for the app to take.
+    Background,
 }
 
 /// Wakes the terminal loop from another thread. Cheap to clone.
@@ -48,14 +44,15 @@ pub enum LoopEvent {
 pub struct Waker(Sender<LoopEvent>);
 
 impl Waker {
+    /// A loop's waker: it sends to the loop's channel.
     pub fn new(tx: Sender<LoopEvent>) -> Waker {
         Waker(tx)
     }
 
-    /// Have the loop apply `f` to the app on its own thread, then redraw. False when the loop
-    /// has ended (the result is dropped).
-    pub fn wake(&self, f: impl FnOnce(&mut App) -> Effect + Send + 'static) -> bool {
-        self.0.send(LoopEvent::Background(Box::new(f))).is_ok()
+    /// Have the loop take the background outcomes on its own thread, then redraw. False when
+    /// the loop has ended.
+    pub fn wake(&self) -> bool {
+        self.0.send(LoopEvent::Background).is_ok()
     }
 }
 

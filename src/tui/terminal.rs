@@ -15,7 +15,7 @@
 //! - the signal thread (signal-hook's iterator: the handler itself only writes to a pipe):
 //!   SIGHUP, SIGTERM, SIGINT, SIGQUIT end the session with the edits kept;
 //! - background jobs, through the app's [`Waker`] ([`LoopEvent::Background`]: the one place a
-//!   job's result comes back, see `tui::event`);
+//!   job says its result is ready, see `tui::event`);
 //! - and a timer that is the channel's own timeout: while edits are unsaved and not yet in the
 //!   recovery file, the loop waits at most until [`RECOVERY_DELAY`] after the last edit (and at
 //!   most [`RECOVERY_MAX_DELAY`] after the first unwritten one), then writes it. With nothing
@@ -289,12 +289,9 @@ fn event_loop(
                         }
                     }
                 }
-                LoopEvent::Background(apply) => {
+                LoopEvent::Background => {
                     redraw = true;
-                    let effect = apply(app);
-                    if let Some(exit) = carry_out(app, session, effect) {
-                        return Ok(exit);
-                    }
+                    app.receive_background();
                 }
                 LoopEvent::Signal(sig) => return Ok(Exit::Signal(sig)),
                 LoopEvent::InputEnded(why) => return Ok(lost(rx, why)),
