@@ -7,7 +7,8 @@
 
 use thiserror::Error;
 
-use super::{Model, PointMass, Side, Station, StationField, StationTable, num};
+use super::{Field, Model, PointMass, Side, Station, StationField, StationTable, num};
+use crate::error::{FieldError, Rule, Value};
 
 /// Position (x/L) of a point mass added with [`Model::new_point_mass`]: mid-span.
 pub const NEW_POINT_MASS_X: f64 = 0.5;
@@ -206,6 +207,51 @@ impl Model {
         })
     }
 
+    /// The validation error of an edit that moved stations (`moved`: each row and its new x),
+    /// blamed on a moved row where the rule that broke is about the order of the stations:
+    /// moving `stations[1].x` past `stations[2].x` is reported on `stations[1].x` (validation,
+    /// which reads the rows in order, finds it at `stations[2]`). `self` is the model before
+    /// the edit; any other error is returned as it is.
+    pub fn blame_moved_stations(&self, e: FieldError, moved: &[(usize, f64)]) -> FieldError {
+        let Field::Station(j, StationField::X) = e.path else {
+            return e;
+        };
+        if moved.iter().any(|&(i, _)| i == j) {
+            return e;
+        }
+        let x_of = |k: usize| {
+            moved
+                .iter()
+                .find(|&&(i, _)| i == k)
+                .map(|&(_, x)| x)
+                .or_else(|| self.stations.get(k).map(|s| s.x))
+        };
+        match e.rule {
+            // Row j is below row j - 1, which the edit moved past it.
+            Rule::NotDecreasing { .. } if j >= 1 && moved.iter().any(|&(i, _)| i == j - 1) => {
+                let (Some(x), Some(next)) = (x_of(j - 1), x_of(j)) else {
+                    return e;
+                };
+                FieldError::new(
+                    Field::Station(j - 1, StationField::X),
+                    Rule::NotAboveNext { next },
+                    Some(Value::Real(x)),
+                )
+            }
+            // Three rows at one x: name the first of them the edit moved there.
+            Rule::AtMostTwoAtOneX => match moved
+                .iter()
+                .map(|&(i, _)| i)
+                .filter(|&i| i + 2 >= j && i < j)
+                .min()
+            {
+                Some(i) => FieldError::new(Field::Station(i, StationField::X), e.rule, e.value),
+                None => e,
+            },
+            _ => e,
+        }
+    }
+
     /// Put `row` into the station table at `index` (at the end when `index` is past it).
     pub fn insert_station(&mut self, index: usize, row: Station) {
         let i = index.min(self.stations.len());
@@ -253,6 +299,51 @@ fn round_figures(v: f64, n: i32) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The error of moving station `row` of `m` to `x`, blamed.
+    fn blame_of_moving(m: &Model, row: usize, x: f64) -> FieldError {
+        let mut moved = m.clone();
+        moved.stations[row].x = x;
+        let e = moved.validate().expect_err("an out-of-order table");
+        m.blame_moved_stations(e, &[(row, x)])
+    }
+
+    #[test]
+    fn a_station_moved_past_the_next_is_blamed_for_it() {
+        let m = stepped();
+        let e = blame_of_moving(&m, 1, 0.6);
+        assert_eq!(e.path, Field::Station(1, StationField::X));
+        assert_eq!(e.rule, Rule::NotAboveNext { next: 0.5 });
+        assert_eq!(e.value, Some(Value::Real(0.6)));
+    }
+
+    #[test]
+    fn a_station_moved_onto_a_step_is_blamed_for_the_third_row_at_one_x() {
+        let m = stepped();
+        let e = blame_of_moving(&m, 1, 0.5);
+        assert_eq!(e.path, Field::Station(1, StationField::X));
+        assert_eq!(e.rule, Rule::AtMostTwoAtOneX);
+    }
+
+    #[test]
+    fn an_error_elsewhere_is_left_as_it_is() {
+        let m = stepped();
+        let e = FieldError::new(
+            Field::Station(3, StationField::M),
+            Rule::AtMostTwoAtOneX,
+            None,
+        );
+        assert_eq!(m.blame_moved_stations(e.clone(), &[(1, 0.5)]), e);
+        let unmoved = FieldError::new(
+            Field::Station(3, StationField::X),
+            Rule::NotDecreasing { previous: 0.9 },
+            None,
+        );
+        assert_eq!(
+            m.blame_moved_stations(unmoved.clone(), &[(1, 0.5)]),
+            unmoved
+        );
+    }
 
     /// Stations at x = 0, 0.25, 0.5, 0.5, 1 (a step at 0.5), m = 1 + x.
     fn stepped() -> Model {

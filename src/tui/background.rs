@@ -454,3 +454,30 @@ impl Background {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_job_error_reads_as_the_error_behind_it() {
+        let fem = FemError::InvalidModel(crate::error::FieldError::new(
+            crate::model::Field::Semispan,
+            crate::error::Rule::Positive,
+            None,
+        ));
+        assert_eq!(
+            JobError::from(fem.clone()).to_string(),
+            format!("no error estimate: {fem}")
+        );
+        let flutter = FlutterError::NoAero;
+        assert_eq!(
+            JobError::from(flutter.clone()).to_string(),
+            flutter.to_string()
+        );
+        assert_eq!(
+            JobError::NoFlutterPoint.to_string(),
+            "no flutter point to differentiate"
+        );
+    }
+}

@@ -489,6 +489,34 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_recovery_error_is_one_line_naming_each_place() {
+        let denied = |p: &str| {
+            RecoveryError::io(
+                Path::new(p),
+                std::io::Error::new(std::io::ErrorKind::PermissionDenied, "permission denied"),
+            )
+        };
+        assert_eq!(
+            denied("/a/.w.yaml").to_string(),
+            "/a/.w.yaml: permission denied"
+        );
+        let both = RecoveryError::Everywhere(vec![denied("/a/x"), denied("/s/y")]);
+        assert_eq!(
+            both.to_string(),
+            "/a/x: permission denied; /s/y: permission denied"
+        );
+        assert_eq!(
+            RecoveryError::NoPlace.to_string(),
+            "no place to write it (HOME is not set)"
+        );
+        // Compared by kind and message: a clone is equal, another reason is not.
+        assert_eq!(both.clone(), both);
+        assert_ne!(denied("/a/x"), RecoveryError::NoPlace);
+        let other = RecoveryError::io(Path::new("/a/x"), std::io::Error::other("disk full"));
+        assert_ne!(denied("/a/x"), other);
+    }
+
+    #[test]
     fn the_hash_is_stable() {
         // FNV-1a test vectors.
         assert_eq!(fnv1a(b""), 0xcbf2_9ce4_8422_2325);

@@ -13,7 +13,7 @@ use super::results::{Results, boundary_airs};
 use super::types::{Change, Effect, ExportError, InputMode, Message, Panel, RecoveryOffer};
 use super::view_state::ViewState;
 use crate::determinant::Sweep;
-use crate::error::{FieldError, Rule, SolveError, Value};
+use crate::error::{FieldError, SolveError};
 use crate::estimate::Estimates;
 use crate::flutter::ConditionResult;
 use crate::flutter::FlutterAnalysis;
@@ -612,7 +612,8 @@ impl App {
     }
 
     /// Make an edit of the model: applied in place, validated, and taken back if it breaks
-    /// the model (the reason shown, naming the edited field). No copy of the model is made.
+    /// the model (the reason shown, naming the edited field). The model before the edit is
+    /// kept while it is checked (see below), and the undo history records only the change.
     /// Returns whether the model changed.
     pub(super) fn edit(&mut self, what: &str, change: Change) -> bool {
         let change = match change {
@@ -743,12 +744,11 @@ impl App {
     }
 }
 
-/// The validation error of an edit, naming a field the edit changed where the rule that broke
-/// is about the order of the stations: moving `stations[1].x` past `stations[2].x` is
-/// reported on `stations[1].x` (validation, which reads the rows in order, finds it at
-/// `stations[2]`). `model` is the model before the edit.
+/// The validation error of an edit, blamed on a station the edit moved where the rule that
+/// broke is about the order of the stations ([`Model::blame_moved_stations`]). `model` is the
+/// model before the edit.
 fn blame_edited(e: FieldError, change: &Change, model: &Model) -> FieldError {
-    let edited: Vec<(usize, f64)> = match change {
+    let moved: Vec<(usize, f64)> = match change {
         &Change::Value {
             field: Field::Station(i, StationField::X),
             new,
@@ -763,43 +763,7 @@ fn blame_edited(e: FieldError, change: &Change, model: &Model) -> FieldError {
             .collect(),
         _ => return e,
     };
-    let Field::Station(j, StationField::X) = e.path else {
-        return e;
-    };
-    if edited.iter().any(|&(i, _)| i == j) {
-        return e;
-    }
-    let x_of = |k: usize| {
-        edited
-            .iter()
-            .find(|&&(i, _)| i == k)
-            .map(|&(_, x)| x)
-            .or_else(|| model.stations.get(k).map(|s| s.x))
-    };
-    match e.rule {
-        // Row j is below row j - 1, which the edit moved past it.
-        Rule::NotDecreasing { .. } if j >= 1 && edited.iter().any(|&(i, _)| i == j - 1) => {
-            let (Some(x), Some(next)) = (x_of(j - 1), x_of(j)) else {
-                return e;
-            };
-            FieldError::new(
-                Field::Station(j - 1, StationField::X),
-                Rule::NotAboveNext { next },
-                Some(Value::Real(x)),
-            )
-        }
-        // Three rows at one x: name the first of them the edit moved there.
-        Rule::AtMostTwoAtOneX => match edited
-            .iter()
-            .map(|&(i, _)| i)
-            .filter(|&i| i + 2 >= j && i < j)
-            .min()
-        {
-            Some(i) => FieldError::new(Field::Station(i, StationField::X), e.rule, e.value),
-            None => e,
-        },
-        _ => e,
-    }
+    model.blame_moved_stations(e, &moved)
 }
 
 /// What a flutter job computes besides the analysis, for the panels `view` shows.

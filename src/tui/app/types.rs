@@ -245,3 +245,21 @@ pub enum ExportError {
     #[error("{0}")]
     Save(#[from] SaveError),
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_export_error_names_the_file_or_folder() {
+        let folder = ExportError::Folder {
+            dir: PathBuf::from("/gone"),
+            reason: IoReason::NotFound,
+        };
+        assert_eq!(folder.to_string(), format!("/gone: {}", IoReason::NotFound));
+        assert_eq!(
+            ExportError::Appeared(PathBuf::from("/d/w.modes.csv")).to_string(),
+            "/d/w.modes.csv appeared meanwhile (not replaced)"
+        );
+    }
+}
