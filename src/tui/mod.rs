@@ -17,7 +17,8 @@
 //! | [`render`] | frames drawn into a test backend, as plain text |
 //!
 //! Dependencies point one way: `terminal`/`render` → `session` → `recovery`, `app` → `keymap`
-//! → `action`, `input`; `view` reads `app`; only `session` and `recovery` touch the disk, only
+//! → `action`, `input`; `app` → `background` → `event` (the waker knows no app); `view` reads
+//! `app`; only `session` and `recovery` touch the disk, only
 //! `terminal` the terminal.
 
 pub mod action;
