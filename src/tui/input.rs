@@ -76,7 +76,7 @@ impl Key {
 }
 
 impl fmt::Display for KeyCode {
-    /// The name shown in the help and the README: `Enter`, `S-Tab`, `Space`, `q`.
+    /// The name shown in the help and the key table of `docs/workbench.md`: `Enter`, `S-Tab`, `Space`, `q`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             KeyCode::Char(' ') => f.write_str("Space"),

@@ -1,6 +1,6 @@
 //! The key table: every key binding of the workbench, in one `const` table. The dispatcher
-//! ([`action_for`]), the `?` help overlay, the status bar's hints and prompts, and the README's
-//! key table ([`markdown_table`]; a test compares it with the README) are all read from
+//! ([`action_for`]), the `?` help overlay, the status bar's hints and prompts, and the
+//! key table of `docs/workbench.md` ([`markdown_table`]; a test compares the two) are all read from
 //! [`KEYMAP`], so they cannot disagree. A new key is one row here.
 
 use super::action::{Action, Dir, InputRequest, SCALE_STEP};
@@ -57,7 +57,7 @@ impl Mode {
         )
     }
 
-    /// How the README names the mode.
+    /// How the key table of `docs/workbench.md` names the mode.
     pub fn name(self) -> &'static str {
         match self {
             Mode::Normal => "normal",
@@ -92,7 +92,7 @@ pub struct Binding {
     /// The modes the keys mean this in.
     pub modes: &'static [Mode],
     pub keys: Keys,
-    /// What the keys do, for the help overlay and the README.
+    /// What the keys do, for the help overlay and `docs/workbench.md`.
     pub what: &'static str,
     /// For the hint line and the prompts: how many of the first keys to show, a short label
     /// (`Tab panel`, `Enter accept`) and a rank: when the hint line does not fit the width,
@@ -718,7 +718,7 @@ pub fn help_lines() -> Vec<HelpLine> {
     out
 }
 
-/// The key table as the README's markdown table: one row per binding, modes in table order.
+/// The key table as the markdown table of `docs/workbench.md`: one row per binding, modes in table order.
 pub fn markdown_table() -> String {
     let mut out = String::from("| mode | keys | action |\n| --- | --- | --- |\n");
     for b in KEYMAP {

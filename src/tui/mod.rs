@@ -5,7 +5,7 @@
 //! | [`input`] | the workbench's own [`Key`] type and the vim-style key notation (`render --keys`) |
 //! | [`decode`] | the terminal's bytes to keys and pastes; unknown sequences dropped, unfinished ones ended by a timeout |
 //! | [`action`] | what a key can ask for ([`Action`]) |
-//! | [`keymap`] | the key table: dispatch, help, hints and the README's key table all come from it |
+//! | [`keymap`] | the key table: dispatch, help, hints and the key table of `docs/workbench.md` all come from it |
 //! | [`app`] | the state ([`App`]), its field registry, undo history and `update` |
 //! | [`background`] | the worker thread for work off the key path (the error estimates, the flutter analysis) |
 //! | [`event`] | what wakes the terminal loop (inputs, signals, background results) and the [`Waker`] |

@@ -45,7 +45,7 @@ pub enum Kept {
 ///
 /// Recovery files are per session: this session removes only the files it wrote and the one
 /// whose edits it recovered, never another session's (`docs/method.md` has nothing on this;
-/// the README's "The recovery file" says what a user sees).
+/// `docs/workbench.md`, "The recovery file", says what a user sees).
 pub struct Session {
     subject: Subject,
     /// The state directory recovery files fall back to.
