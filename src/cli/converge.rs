@@ -11,7 +11,7 @@ use wingmodes::estimate;
 use wingmodes::exact::UniformWing;
 use wingmodes::units::hz;
 
-use super::{Failure, Loaded, emit, load, sig, usage};
+use super::{Failure, Loaded, Unreferenced, emit, load, sig, usage};
 use crate::ConvergeArgs;
 
 /// Points of the exact root search grid for the exact row.
@@ -64,7 +64,7 @@ pub fn run(args: &ConvergeArgs) -> Result<(), Failure> {
         reference.as_ref().ok(),
     )
     .map_err(|e| format!("{}: {e}", l.model.name))?;
-    let reference = reference.map_err(|e| format!("no error estimate: {e}"));
+    let reference = reference.map_err(Unreferenced::Estimate);
     let n_modes = rows.iter().map(|r| r.omega.len()).max().unwrap_or(0);
     let exact: Option<Vec<f64>> = UniformWing::from_model(&l.model).ok().and_then(|w| {
         let top = rows.last()?.omega.last().copied()?;
@@ -79,7 +79,7 @@ pub fn run(args: &ConvergeArgs) -> Result<(), Failure> {
         .ok()
         .map(|r| r.into_iter().take(n_modes).collect())
     });
-    let reference_hz: Result<Vec<f64>, String> = reference
+    let reference_hz: Result<Vec<f64>, Unreferenced> = reference
         .as_ref()
         .map(|r| r.omega.iter().take(n_modes).map(|w| hz(*w)).collect())
         .map_err(|e| e.clone());
@@ -106,7 +106,7 @@ fn to_json(
     vary: Vary,
     rows: &[Row],
     exact: Option<&[f64]>,
-    reference_hz: &Result<Vec<f64>, String>,
+    reference_hz: &Result<Vec<f64>, Unreferenced>,
 ) -> serde_json::Value {
     let js: Vec<_> = rows
         .iter()
@@ -128,7 +128,7 @@ fn to_json(
         "varied": varied_names(vary), "fixed": fixed, "rows": js,
         "exact_hz": exact.map(|e| e.iter().map(|w| hz(*w)).collect::<Vec<_>>()),
         "reference_hz": reference_hz.as_ref().ok(),
-        "warnings": reference_hz.as_ref().err().map(|e| vec![e.clone()]).unwrap_or_default(),
+        "warnings": reference_hz.as_ref().err().map(|e| vec![e.to_string()]).unwrap_or_default(),
     })
 }
 
@@ -140,7 +140,7 @@ fn table(
     rows: &[Row],
     n_modes: usize,
     exact: Option<&[f64]>,
-    reference_hz: &Result<Vec<f64>, String>,
+    reference_hz: &Result<Vec<f64>, Unreferenced>,
     max_terms: usize,
 ) -> String {
     let range = format!("{}..{}", terms[0], max_terms);

@@ -11,7 +11,7 @@ pub mod sweep;
 pub mod verify;
 pub mod workbench;
 
-use wingmodes::error::FieldError;
+use wingmodes::error::{FemError, FieldError};
 use wingmodes::model::{BasisKind, Field, Setting};
 use wingmodes::{Analysis, Model, Solution, Solver};
 
@@ -38,6 +38,21 @@ impl From<String> for Failure {
             message,
         }
     }
+}
+
+/// Why a command's output has no finite-element reference to show. Not a failure: the
+/// output says it in place of the reference.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Unreferenced {
+    /// `verify`'s comparison.
+    #[error("no reference: {0}")]
+    Comparison(FemError),
+    /// The error estimates of `solve` and `converge`.
+    #[error("no error estimate: {0}")]
+    Estimate(FemError),
+    /// A solution of rigid modes only has nothing to compare.
+    #[error("the Ritz solution has no elastic mode to compare")]
+    NoElasticMode,
 }
 
 /// A flag value that cannot be used (exit status 2).
@@ -107,10 +122,10 @@ pub fn load(args: &AnalysisArgs) -> Result<Loaded, Failure> {
 
 /// Solve, turning a solver refusal into the one-line message; the solution's warnings go to
 /// standard error.
-pub fn solve(l: &Loaded) -> Result<Solution, String> {
+pub fn solve(l: &Loaded) -> Result<Solution, Failure> {
     let sol = Solver::new()
         .solve(&l.model, &l.analysis)
-        .map_err(|e| format!("{}: {e}", l.model.name))?;
+        .map_err(|e| Failure::from(format!("{}: {e}", l.model.name)))?;
     warn(&sol);
     Ok(sol)
 }
@@ -135,8 +150,10 @@ pub fn emit(text: &str) -> Result<(), Failure> {
 /// as success), so the output would be lost without a word. A shell's `> /dev/null` opens it
 /// write-only, so it is still accepted; `1<> /dev/null` is refused like a closed stdout.
 #[cfg(unix)]
-fn stdout_writable() -> Result<(), String> {
-    let closed = Err("cannot write output: standard output is closed".to_string());
+fn stdout_writable() -> Result<(), Failure> {
+    let closed = Err(Failure::from(
+        "cannot write output: standard output is closed".to_string(),
+    ));
     // SAFETY: F_GETFL on a descriptor number has no memory effects; it fails with EBADF when
     // the descriptor is not open.
     let flags = unsafe { libc::fcntl(libc::STDOUT_FILENO, libc::F_GETFL) };
@@ -144,9 +161,9 @@ fn stdout_writable() -> Result<(), String> {
         return closed;
     }
     match flags & libc::O_ACCMODE {
-        libc::O_RDONLY => {
-            Err("cannot write output: standard output is not open for writing".into())
-        }
+        libc::O_RDONLY => Err(Failure::from(
+            "cannot write output: standard output is not open for writing".to_string(),
+        )),
         libc::O_RDWR if stdout_is_dev_null() => closed,
         _ => Ok(()),
     }
@@ -169,7 +186,7 @@ fn stdout_is_dev_null() -> bool {
 }
 
 #[cfg(not(unix))]
-fn stdout_writable() -> Result<(), String> {
+fn stdout_writable() -> Result<(), Failure> {
     Ok(())
 }
 

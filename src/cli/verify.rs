@@ -11,7 +11,7 @@ use wingmodes::exact::{self, UniformWing, Unpaired};
 use wingmodes::units::hz;
 use wingmodes::{Solution, model::Case};
 
-use super::{Failure, Loaded, emit, header, load, sig};
+use super::{Failure, Loaded, Unreferenced, emit, header, load, sig};
 use crate::VerifyArgs;
 
 /// Elastic modes compared with the reference.
@@ -73,10 +73,10 @@ fn exact_compare(l: &Loaded, sol: &Solution) -> Result<Paired, NoExact> {
     })
 }
 
-fn fe_compare(l: &Loaded, sol: &Solution, why: NoExact) -> Result<Paired, String> {
+fn fe_compare(l: &Loaded, sol: &Solution, why: NoExact) -> Result<Paired, Unreferenced> {
     let n_el = sol.elastic().count().min(COMPARED);
     let r = estimate::reference_for(&l.model, l.analysis.case, l.analysis.coupling, n_el)
-        .map_err(|e| format!("no reference: {e}"))?;
+        .map_err(Unreferenced::Comparison)?;
     let n = sol.modes().len();
     let mut p = Paired {
         kind: Kind::FiniteElement,
@@ -126,9 +126,7 @@ pub fn run(args: &VerifyArgs) -> Result<(), Failure> {
     let sol = super::solve(&l)?;
     let cmp = match exact_compare(&l, &sol) {
         Ok(p) => Ok(p),
-        Err(NoExact::NoElasticMode) => {
-            Err("the Ritz solution has no elastic mode to compare".into())
-        }
+        Err(NoExact::NoElasticMode) => Err(Unreferenced::NoElasticMode),
         Err(why) => fe_compare(&l, &sol, why),
     };
     if args.json {
@@ -164,7 +162,7 @@ fn rel(ritz: f64, reference: f64) -> f64 {
     }
 }
 
-fn to_json(l: &Loaded, sol: &Solution, cmp: &Result<Paired, String>) -> serde_json::Value {
+fn to_json(l: &Loaded, sol: &Solution, cmp: &Result<Paired, Unreferenced>) -> serde_json::Value {
     let n = sol.modes().len();
     let (missing, missing_count) = match cmp {
         Ok(c) => (c.missing.iter().map(|w| hz(*w)).collect(), c.missing_count),
@@ -188,7 +186,7 @@ fn to_json(l: &Loaded, sol: &Solution, cmp: &Result<Paired, String>) -> serde_js
             vec![None; n],
             None,
             None,
-            Some(r.clone()),
+            Some(r.to_string()),
         ),
     };
     let modes: Vec<_> = sol
