@@ -13,6 +13,7 @@
 //! | `writer.rs` | the full YAML writer ([`Model::to_yaml`]) |
 //! | `patch.rs` | the text to save: only the changed values rewritten, in place ([`save_text`]) |
 //! | `diff.rs` | what differs between two models, field by field ([`changes`]) |
+//! | `edit.rs` | where a new, split or deleted station or a new point mass goes, as methods of [`Model`] ([`RowEditError`]) |
 //! | `yaml/` | a YAML text layer that knows no schema: where every node lies (`locate`), the text a model came from, located once ([`OriginalText`]), values as text and the number format ([`num`]), byte-exact edits (`edit`, `items`), list alignment (`align`), new layouts (`write`) |
 //! | `save.rs` | atomic saves through the path that was opened; changes made elsewhere detected ([`save()`]) |
 //! | `identity.rs` | size, modification time and hash of a file as loaded ([`FileIdentity`]) |
@@ -50,6 +51,7 @@
 //! `docs/method.md` §"Physical model" says what every quantity means.
 
 mod diff;
+mod edit;
 pub mod error;
 mod field;
 mod identity;
@@ -65,6 +67,7 @@ mod writer;
 mod yaml;
 
 pub use diff::{Change, changes};
+pub use edit::{MergedRows, NEW_POINT_MASS_SHARE, NEW_POINT_MASS_X, RowEditError};
 pub use error::{
     FieldError, IoReason, LoadError, LoadProblem, ReadBackError, SaveError, SaveTextError,
 };

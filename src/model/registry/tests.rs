@@ -4,11 +4,10 @@
 use std::path::Path;
 
 use super::*;
-use crate::model::field::{
-    AeroField, ConditionField, FuselageField, PointMassField, Setting, StationField,
-    SuspensionField,
+use crate::model::{
+    AeroField, ConditionField, FuselageField, Layout, OriginalText, PointMassField, Setting,
+    StationField, SuspensionField, changes, deserialize_model, save_text,
 };
-use crate::model::{Layout, OriginalText, changes, deserialize_model, save_text};
 
 fn shipped() -> Vec<(String, String)> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
