@@ -7,8 +7,8 @@
 
 use thiserror::Error;
 
+use super::error::{FieldError, Rule, Value};
 use super::{Field, Model, PointMass, Side, Station, StationField, StationTable, num};
-use crate::error::{FieldError, Rule, Value};
 
 /// Position (x/L) of a point mass added with [`Model::new_point_mass`]: mid-span.
 pub const NEW_POINT_MASS_X: f64 = 0.5;

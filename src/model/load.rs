@@ -13,16 +13,17 @@
 //! patcher's locator, and all YAML writing is in the writer and the patcher, so replacing it
 //! touches this module only.
 
-use std::fmt;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use super::identity::FileIdentity;
-use super::original::OriginalText;
+use super::error::{IoReason, LoadError, LoadProblem};
+use super::field::{AeroField, Field};
+use super::identity::{FileIdentity, FileKind};
 use super::prescan::{Limits, prescan};
+use super::registry::block::{AERO, ANALYSIS, FUSELAGE, POINT_MASSES, STATIONS, SUSPENSION};
 use super::schema::Model;
-use super::yaml::num;
-use crate::error::{IoReason, LoadError, LoadProblem};
+use super::yaml::locate::{Kind, NodeId, locate};
+use super::yaml::{OriginalText, num};
 
 /// Largest model text accepted from any source (file or standard input), in bytes: 16 MiB.
 ///
@@ -41,65 +42,6 @@ pub const EMBEDDED_EXAMPLE: &str = include_str!("../../models/naca_tn1747_swept.
 pub const EMBEDDED_NAME: &str = "naca_tn1747_swept.yaml (embedded)";
 /// The origin named in errors for a model read from standard input.
 pub const STDIN_NAME: &str = "<stdin>";
-
-/// What kind of thing a path names, for the message that refuses it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FileKind {
-    Regular,
-    Directory,
-    Symlink,
-    Fifo,
-    CharDevice,
-    BlockDevice,
-    Socket,
-    Other,
-}
-
-impl FileKind {
-    /// The kind of a file type (as `stat` or `lstat` reports it).
-    pub fn of(t: std::fs::FileType) -> FileKind {
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::FileTypeExt;
-            if t.is_fifo() {
-                return FileKind::Fifo;
-            }
-            if t.is_char_device() {
-                return FileKind::CharDevice;
-            }
-            if t.is_block_device() {
-                return FileKind::BlockDevice;
-            }
-            if t.is_socket() {
-                return FileKind::Socket;
-            }
-        }
-        if t.is_file() {
-            FileKind::Regular
-        } else if t.is_dir() {
-            FileKind::Directory
-        } else if t.is_symlink() {
-            FileKind::Symlink
-        } else {
-            FileKind::Other
-        }
-    }
-}
-
-impl fmt::Display for FileKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            FileKind::Regular => "a regular file",
-            FileKind::Directory => "a directory",
-            FileKind::Symlink => "a symbolic link",
-            FileKind::Fifo => "a FIFO (named pipe)",
-            FileKind::CharDevice => "a character device",
-            FileKind::BlockDevice => "a block device",
-            FileKind::Socket => "a socket",
-            FileKind::Other => "not a regular file",
-        })
-    }
-}
 
 /// Where a model's text came from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -151,7 +93,7 @@ impl Model {
     pub fn from_yaml_str(text: &str, origin: &str) -> Result<Model, LoadError> {
         let model = deserialize_model(text, origin)?;
         model.validate().map_err(|e| {
-            let problem = match super::locate::field_position(text, e.path) {
+            let problem = match field_position(text, e.path) {
                 Some((line, column)) => LoadProblem::InvalidAt {
                     error: e,
                     line,
@@ -406,6 +348,70 @@ pub fn short_numbers(msg: &str) -> String {
     }
     out.push_str(&msg[copied..]);
     out
+}
+
+/// The 1-based line and column (in characters) of the node a field path names in a model's
+/// text, or of the nearest enclosing node the text has (a field left out of a station is
+/// located at its station). `None` when the text does not locate (it then did not parse).
+fn field_position(text: &str, field: Field) -> Option<(usize, usize)> {
+    let tree = locate(text).ok()?;
+    let get = |map: NodeId, key: &str| -> Option<NodeId> {
+        match &tree.nodes.get(map)?.kind {
+            Kind::Map { entries, .. } => entries
+                .iter()
+                .find(|e| e.key(text) == key)
+                .map(|e| e.value()),
+            _ => None,
+        }
+    };
+    let item = |seq: NodeId, i: usize| -> Option<NodeId> {
+        match &tree.nodes.get(seq)?.kind {
+            Kind::Seq { items, .. } => items.get(i).copied(),
+            _ => None,
+        }
+    };
+    let root = tree.root;
+    let path: (&str, Option<usize>, Option<&str>) = match field {
+        Field::Semispan => ("semispan", None, None),
+        Field::SweepDeg => ("sweep_deg", None, None),
+        Field::Stations => (STATIONS, None, None),
+        Field::Station(i, q) => (STATIONS, Some(i), Some(q.name())),
+        Field::PointMass(i, q) => (POINT_MASSES, Some(i), Some(q.name())),
+        Field::Fuselage(q) => (FUSELAGE, None, Some(q.name())),
+        Field::Suspension(q) => (SUSPENSION, None, Some(q.name())),
+        Field::Analysis(q) | Field::Setting(q) => (ANALYSIS, None, Some(q.name())),
+        Field::Aero(q) => {
+            // A list's entry: the item, or the key of the item.
+            let aero = get(root, AERO)?;
+            let list = get(aero, q.name());
+            let node = match (q, list) {
+                (AeroField::ModeDamping(i), Some(l)) => item(l, i).unwrap_or(l),
+                (AeroField::Condition(i, c), Some(l)) => {
+                    let it = item(l, i).unwrap_or(l);
+                    get(it, c.name()).unwrap_or(it)
+                }
+                (_, Some(l)) => l,
+                (_, None) => aero,
+            };
+            let start = tree.nodes.get(node)?.start().min(text.len());
+            let before = text.get(..start)?;
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            return Some((line, column));
+        }
+    };
+    let mut node = get(root, path.0)?;
+    if let Some(i) = path.1 {
+        node = item(node, i).unwrap_or(node);
+    }
+    if let Some(k) = path.2 {
+        node = get(node, k).unwrap_or(node);
+    }
+    let start = tree.nodes.get(node)?.start().min(text.len());
+    let before = text.get(..start)?;
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    Some((line, column))
 }
 
 #[cfg(test)]

@@ -5,7 +5,16 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::ParseNameError;
+use thiserror::Error;
+
+/// A name that is not one of an enum's (`--case sideways`).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("unknown {what} '{got}' (expected {expected})")]
+pub struct ParseNameError {
+    pub what: &'static str,
+    pub got: String,
+    pub expected: &'static str,
+}
 
 /// The three root conditions of `docs/method.md` §"Root conditions".
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -23,7 +32,7 @@ pub enum Case {
 impl Case {
     pub const ALL: [Case; 3] = [Case::Symmetric, Case::Antisymmetric, Case::Cantilever];
 
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             Case::Symmetric => "symmetric",
             Case::Antisymmetric => "antisymmetric",
@@ -78,7 +87,7 @@ pub enum Coupling {
 impl Coupling {
     pub const ALL: [Coupling; 3] = [Coupling::Coupled, Coupling::Bending, Coupling::Torsion];
 
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             Coupling::Coupled => "coupled",
             Coupling::Bending => "bending",
@@ -141,7 +150,7 @@ pub enum BasisKind {
 impl BasisKind {
     pub const ALL: [BasisKind; 2] = [BasisKind::Cantilever, BasisKind::Enriched];
 
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             BasisKind::Cantilever => "cantilever",
             BasisKind::Enriched => "enriched",
