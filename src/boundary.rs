@@ -7,8 +7,9 @@
 use nalgebra::DMatrix;
 
 use crate::assembly::Layout;
-use crate::error::{RigidMotion, SolveError};
+use crate::error::RigidMotion;
 use crate::model::{Case, Coupling};
+use crate::solve_error::SolveError;
 
 /// Sweep angles whose sine is below this are treated as unswept where that changes which
 /// coordinates exist (torsion-only symmetric, bending-only antisymmetric).

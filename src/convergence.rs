@@ -3,10 +3,10 @@
 //! only grows, so each row's change from the previous one shows how much is still being
 //! gained.
 
-use crate::error::SolveError;
 use crate::estimate;
 use crate::model::Model;
 use crate::reference::Reference;
+use crate::solver::SolveError;
 use crate::solver::{Analysis, Solver};
 
 /// Largest number of terms a study may use.

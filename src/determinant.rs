@@ -17,8 +17,8 @@
 use nalgebra::SymmetricTridiagonal;
 
 use crate::eigen::Pencil;
-use crate::error::ParseNameError;
 pub use crate::linalg::{SignedLog, lu_determinant, lu_determinant_in_place};
+use crate::model::ParseNameError;
 use crate::roots;
 use crate::roots::RootError;
 

@@ -20,8 +20,9 @@
 
 use nalgebra::{Cholesky, DMatrix, DVector, QR, SVD, SymmetricEigen};
 
-use crate::error::{Quantity, RigidMotion, SolveError};
+use crate::error::{Quantity, RigidMotion};
 use crate::model::BasisKind;
+use crate::solve_error::SolveError;
 
 /// Singular values of the column-normalized carrier matrix below this fraction of the largest
 /// mark its null space: a geometric threshold (the rows are basis values at mass points, the

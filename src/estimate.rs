@@ -11,9 +11,9 @@
 //! ones the reference was computed for are bounded from the highest of those (Ritz values are
 //! upper bounds, and the true frequencies ascend).
 
-use crate::error::FemError;
 use crate::mac::MassGrid;
 use crate::model::{Case, Coupling, Model};
+use crate::reference::FemError;
 use crate::reference::{self, Reference};
 use crate::solver::Solution;
 

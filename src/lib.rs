@@ -47,7 +47,7 @@
 //! | module | job |
 //! | --- | --- |
 //! | [`model`] | the YAML schema, field paths, validation; bounded loading, saves that keep the user's file, atomic save-through |
-//! | [`error`] | the typed errors (field, rule, value; case and coupling) |
+//! | [`error`] | what errors of several modules name (a rigid motion, a quantity); each error type lives beside its code |
 //! | [`basis`] | cantilever bending and torsion functions (stable to N = 40) |
 //! | [`quadrature`] | Gauss–Legendre rules sized to the highest wavenumber |
 //! | [`assembly`] | full `M`, `K` over `(a0, ā0, a1..aN, b0, b1..bM)` |
@@ -94,6 +94,7 @@ pub mod report;
 pub mod roots;
 pub mod sensitivity;
 pub mod shapes;
+pub mod solve_error;
 pub mod solver;
 pub mod spreadsheet;
 pub mod tracking;
@@ -101,6 +102,7 @@ pub mod tracking;
 pub mod tui;
 pub mod units;
 
-pub use error::{FieldError, LoadError, SolveError};
 pub use model::{Case, Coupling, Model};
+pub use model::{FieldError, LoadError};
+pub use solver::SolveError;
 pub use solver::{Analysis, Mode, Solution, Solver, solve};

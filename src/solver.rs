@@ -4,6 +4,8 @@
 //! between solves so an edit that leaves the station positions and term counts alone
 //! re-samples nothing.
 
+pub use crate::solve_error::SolveError;
+
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector};
@@ -15,10 +17,11 @@ use crate::basis::{Basis, Enrichment};
 use crate::boundary::{Reduction, reduction};
 use crate::determinant::{self, Method, Sweep};
 use crate::eigen::{Pencil, Structure};
-use crate::error::{self, FieldError, Quantity, SolveError, Value};
+use crate::error::Quantity;
 use crate::model::{
     BasisKind, Case, Coupling, Field, Model, Setting, check_mode_count, check_sweep_points,
 };
+use crate::model::{FieldError, Rule, Value};
 use crate::quadrature::{SpanPanel, SpanRule, table_breaks};
 use crate::shapes::{self, Shape};
 
@@ -213,12 +216,12 @@ impl Solution {
             Some(w) if w.is_finite() && w > 0.0 && (1e-150..=1e150).contains(&w) => Ok(w),
             Some(w) if w.is_finite() && w > 0.0 => Err(FieldError::new(
                 Field::Setting(Setting::OmegaMax),
-                error::Rule::SquareInRange,
+                Rule::SquareInRange,
                 Some(Value::Real(w)),
             )),
             Some(w) => Err(FieldError::new(
                 Field::Setting(Setting::OmegaMax),
-                error::Rule::FinitePositive,
+                Rule::FinitePositive,
                 Some(Value::Real(w)),
             )),
             None => Ok(self.auto_omega_max()),

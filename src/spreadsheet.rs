@@ -33,7 +33,7 @@ pub enum TableProblem {
     #[error("{0}")]
     Csv(String),
     #[error("the imported model is not valid: {0}")]
-    Invalid(crate::error::FieldError),
+    Invalid(crate::model::FieldError),
 }
 
 /// A table that cannot be used: `wing.csv:4: EI is 'abc', not a number`.

@@ -6,6 +6,9 @@
 //! clamped-root geometry (`y(0) = y'(0) = 0` for deflection, `φ(0) = 0` for twist), so that the
 //! root motion is carried by the rigid coordinates alone; [`Basis::new`] checks it.
 
+mod error;
+pub use error::BasisError;
+
 pub mod enrichment;
 mod orthogonal;
 
@@ -13,7 +16,6 @@ use std::f64::consts::PI;
 
 pub use enrichment::{Added, Enrichment};
 
-use crate::error::BasisError;
 use crate::model::BasisKind;
 use crate::roots::newton;
 

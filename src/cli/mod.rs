@@ -11,8 +11,9 @@ pub mod sweep;
 pub mod verify;
 pub mod workbench;
 
-use wingmodes::error::{FemError, FieldError};
+use wingmodes::model::FieldError;
 use wingmodes::model::{BasisKind, Field, Setting};
+use wingmodes::reference::FemError;
 use wingmodes::{Analysis, Model, Solution, Solver};
 
 use crate::AnalysisArgs;

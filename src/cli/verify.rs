@@ -5,8 +5,8 @@
 use std::fmt::Write;
 
 use serde_json::json;
-use wingmodes::error::NoExact;
 use wingmodes::estimate::{self, MAC_THRESHOLD};
+use wingmodes::exact::NoExact;
 use wingmodes::exact::{self, UniformWing, Unpaired};
 use wingmodes::units::hz;
 use wingmodes::{Solution, model::Case};

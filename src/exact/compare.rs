@@ -8,7 +8,7 @@
 //! reported, never paired with the wrong Ritz mode.
 
 use super::UniformWing;
-use crate::error::NoExact;
+use crate::exact::NoExact;
 use crate::model::{Case, Coupling};
 
 /// Ritz against exact, mode by mode.

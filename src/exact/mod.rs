@@ -7,6 +7,9 @@
 //!   ([`UniformWing`], `docs/method.md` §"Boundary determinant");
 //! * Ritz frequencies paired with the exact roots ([`compare`]).
 
+mod error;
+pub use error::NoExact;
+
 mod compare;
 mod count;
 mod uniform;

@@ -28,7 +28,7 @@ use nalgebra::{DMatrix, SymmetricEigen};
 
 use crate::boundary::root_constraints;
 use crate::determinant::{SignedLog, brent, lu_determinant};
-use crate::error::NoExact;
+use crate::exact::NoExact;
 
 /// Below this fraction of `m Im`, `m Im − me²` counts as zero for the exact solution (see
 /// [`UniformWing::supports`]).

@@ -21,8 +21,8 @@ use super::FlutterError;
 use super::pk::FlutterPoint;
 use super::strips::ModalAero;
 use super::track::{C64, CMatrix, CVector, assign, eigenvalues_complex, mac, null_vector};
-use crate::error::{FieldError, Rule, Value};
 use crate::model::{AeroField, Field};
+use crate::model::{FieldError, Rule, Value};
 use crate::roots;
 
 /// Default number of reduced frequencies.

@@ -36,9 +36,10 @@ pub mod track;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::error::{FieldError, SolveError};
+use crate::model::FieldError;
 use crate::model::{Case, Coupling, Model};
 use crate::solver::Solution;
+use crate::solver::SolveError;
 
 pub use conditions::{Air, ConditionResult, air_of, analyze_conditions};
 pub use divergence::{Divergence, divergence};

@@ -69,7 +69,8 @@ mod yaml;
 pub use diff::{Change, changes};
 pub use edit::{MergedRows, NEW_POINT_MASS_SHARE, NEW_POINT_MASS_X, RowEditError};
 pub use error::{
-    FieldError, IoReason, LoadError, LoadProblem, ReadBackError, SaveError, SaveTextError,
+    FieldError, IoReason, LoadError, LoadProblem, ReadBackError, Reason, Rule, SaveError,
+    SaveTextError, Value,
 };
 pub use field::{
     AeroField, ConditionField, Field, FuselageField, PointMassField, Setting, StationField,

@@ -8,8 +8,8 @@
 use serde_json::{Map, Value};
 
 use super::deck::Deck;
-use crate::error::{DeckError, DeckProblem};
 use crate::model::{Aero, AnalysisDefaults, Model};
+use crate::nastran::{DeckError, DeckProblem};
 
 /// The annotation lines of a model (without the `$`), in the order the importer reads them.
 pub fn lines(model: &Model) -> Vec<String> {

@@ -8,7 +8,7 @@ use std::collections::{BTreeMap, HashMap};
 use nalgebra::Vector3;
 
 use super::deck::{Card, Deck};
-use crate::error::{DeckError, DeckProblem};
+use crate::nastran::{DeckError, DeckProblem};
 
 pub type V3 = Vector3<f64>;
 

@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 use super::number::{parse_int, parse_real};
-use crate::error::{DeckError, DeckLocation, DeckProblem};
 use crate::model::{Follow, read_regular_file};
+use crate::nastran::{DeckError, DeckLocation, DeckProblem};
 
 /// How deep `INCLUDE`s may nest.
 pub const MAX_INCLUDE_DEPTH: usize = 20;

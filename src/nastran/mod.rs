@@ -18,12 +18,16 @@
 //! let back = nastran::import_text(&deck, "example.bdf", "in-lb-s")?;
 //! assert_eq!(back.model.stations.len(), model.stations.len());
 //! assert!((back.model.sweep_deg - model.sweep_deg).abs() < 1e-12);
-//! # Ok::<(), wingmodes::error::DeckError>(())
+//! # Ok::<(), wingmodes::nastran::DeckError>(())
 //! ```
+
+#![allow(clippy::result_large_err)]
+
+mod error;
+pub use error::{DeckError, DeckLocation, DeckProblem};
 
 // A deck error carries its location (file, line, card, field): larger than clippy likes in a
 // `Result`, and only ever on the way out.
-#![allow(clippy::result_large_err)]
 
 mod annotate;
 mod bulk;
@@ -34,7 +38,6 @@ mod write;
 
 use std::path::Path;
 
-use crate::error::{DeckError, DeckLocation, DeckProblem};
 use crate::model::Model;
 
 pub use deck::MAX_INCLUDE_DEPTH;

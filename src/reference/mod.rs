@@ -14,11 +14,15 @@
 //! * `eigen`: the lowest eigenvalues by Sturm counts, and their vectors;
 //! * [`banded`]: banded symmetric LDLᵀ with a small dense border, for the Sturm counts.
 //!
-//! Errors are the typed [`FemError`] (in [`crate::error`]); no input that passes
+//! Errors are the typed [`FemError`] (in `error.rs` here); no input that passes
 //! [`crate::Model::validate`] makes it panic or return a number that is not finite.
 
-// Dense and banded linear algebra reads best with index loops over several arrays at once.
 #![allow(clippy::needless_range_loop)]
+
+mod error;
+pub use error::FemError;
+
+// Dense and banded linear algebra reads best with index loops over several arrays at once.
 
 pub mod banded;
 mod eigen;
@@ -32,5 +36,3 @@ pub use fem::{
     LevelSummary, MAX_STATIONS, MeshSolution, MeshSpec, ModeShape, Options, Reference, solve,
     solve_mesh, solve_with,
 };
-
-pub use crate::error::FemError;

@@ -33,10 +33,11 @@ use std::time::{Duration, Instant};
 
 use thiserror::Error;
 
-use crate::error::{FemError, SolveError};
 use crate::estimate::{self, Estimates};
 use crate::flutter::sensitivity::FlutterSensitivities;
 use crate::flutter::{self, Air, ConditionResult, FlutterAnalysis, FlutterError};
+use crate::reference::FemError;
+use crate::solver::SolveError;
 
 /// The workbench computes the reference for the first this many elastic modes (about what the
 /// Modes panel shows; 30 ms instead of 100-300 ms for 24); the modes above are bounded from
@@ -461,9 +462,9 @@ mod tests {
 
     #[test]
     fn a_job_error_reads_as_the_error_behind_it() {
-        let fem = FemError::InvalidModel(crate::error::FieldError::new(
+        let fem = FemError::InvalidModel(crate::model::FieldError::new(
             crate::model::Field::Semispan,
-            crate::error::Rule::Positive,
+            crate::model::Rule::Positive,
             None,
         ));
         assert_eq!(

@@ -22,7 +22,7 @@ use std::sync::Arc;
 
 use thiserror::Error;
 
-use crate::error::{FieldError, LoadError, LoadProblem};
+use crate::model::{FieldError, LoadError, LoadProblem};
 use crate::model::{Follow, MAX_FILE_BYTES, Model, read_regular_file};
 
 /// An I/O error that can be cloned and compared (by its kind and message).

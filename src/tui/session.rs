@@ -9,10 +9,10 @@ use std::io;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
-use crate::error::{IoReason, LoadError};
 use crate::model::{
     Expect, LoadedModel, SaveOutcome, load_for_edit, read_source, save, save_as_target, save_text,
 };
+use crate::model::{IoReason, LoadError};
 use crate::tui::app::export::{Export, ExportError};
 use crate::tui::app::{App, Effect, RecoveryOffer};
 use crate::tui::recovery::{self, RecoveryError, RecoveryFile, Subject};

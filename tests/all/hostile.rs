@@ -5,9 +5,10 @@
 //! thousands of stations before failing.
 
 use crate::common::*;
-use wingmodes::error::{FemError, NoExact};
+use wingmodes::exact::NoExact;
 use wingmodes::exact::UniformWing;
 use wingmodes::model::{BasisKind, Station};
+use wingmodes::reference::FemError;
 use wingmodes::{Analysis, Case, Coupling, Model, estimate, reference, solve};
 
 fn wing(stations: Vec<Station>) -> Model {

@@ -7,10 +7,10 @@ use std::path::Path;
 use std::sync::mpsc;
 use std::time::Duration;
 
-use wingmodes::error::{LoadError, LoadProblem, PreScanErrorKind};
 use wingmodes::model::{
     FileKind, Layout, MAX_FILE_BYTES, deserialize_model, load_for_edit, save_text,
 };
+use wingmodes::model::{LoadError, LoadProblem, PreScanErrorKind};
 
 /// Run `f` on another thread; fail if it has not finished after a generous time (a hang, not
 /// a measurement).

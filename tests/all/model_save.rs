@@ -8,7 +8,7 @@ use std::fs;
 use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
 use std::path::{Path, PathBuf};
 
-use wingmodes::error::SaveError;
+use wingmodes::model::SaveError;
 use wingmodes::model::{
     Expect, FileKind, SaveOutcome, expand_tilde, load_for_edit, save, save_as_target, save_text,
 };

@@ -5,8 +5,9 @@
 
 use crate::common::*;
 use wingmodes::determinant::Method;
-use wingmodes::error::{Quantity, SolveError};
+use wingmodes::error::Quantity;
 use wingmodes::model::BasisKind;
+use wingmodes::solver::SolveError;
 use wingmodes::{Analysis, Case, Coupling, Model, solve};
 
 fn uniform(l: f64, m: f64, im: f64, ei: f64, gj: f64) -> Model {

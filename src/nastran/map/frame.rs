@@ -5,9 +5,9 @@ use std::collections::HashMap;
 
 use nalgebra::Matrix3;
 
-use crate::error::{DeckError, DeckLocation, DeckProblem};
 use crate::nastran::bulk::{Bulk, CoordKind, V3};
 use crate::nastran::deck::Deck;
+use crate::nastran::{DeckError, DeckLocation, DeckProblem};
 
 /// A resolved coordinate system: origin and axes (columns) in basic.
 #[derive(Debug, Clone, Copy)]

@@ -20,11 +20,11 @@ use std::collections::{BTreeMap, HashMap};
 
 use super::bulk::{Bulk, V3};
 use super::deck::Deck;
-use crate::error::{DeckError, DeckLocation, DeckProblem};
 use crate::model::{
     AnalysisDefaults, Case, Field, Fuselage, Model, PointMass, PointMassField, Station,
     StationField,
 };
+use crate::nastran::{DeckError, DeckLocation, DeckProblem};
 use frame::{Geometry, WingFrame};
 use root::{FuselageSum, mass_in_basic, root_case};
 use stations::{collinear, element_stations, same_values, tidy, tidy_station};

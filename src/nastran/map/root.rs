@@ -6,10 +6,10 @@ use std::collections::HashMap;
 use nalgebra::Matrix3;
 
 use super::frame::{Geometry, WingFrame};
-use crate::error::{DeckError, DeckLocation, DeckProblem};
 use crate::model::{Case, Fuselage};
 use crate::nastran::bulk::{Bulk, ConstraintDef, MassDef, V3};
 use crate::nastran::deck::Deck;
+use crate::nastran::{DeckError, DeckLocation, DeckProblem};
 
 /// A CONM2's centre of gravity and inertia tensor (about it), both in basic.
 pub(super) fn mass_in_basic(geo: &Geometry, m: &MassDef) -> Option<(V3, Matrix3<f64>)> {

@@ -7,10 +7,10 @@ use nalgebra::Matrix3;
 
 use super::frame::{Geometry, WingFrame};
 use super::{COLLINEAR, ORIENTATION_TOLERANCE, short};
-use crate::error::{DeckError, DeckProblem};
 use crate::model::{Station, StationField};
 use crate::nastran::bulk::{BeamDef, BeamKind, Bulk, Orientation, SectionStation, V3};
 use crate::nastran::deck::Deck;
+use crate::nastran::{DeckError, DeckProblem};
 
 /// Significant digits an imported value keeps.
 pub const DIGITS: usize = 13;

@@ -6,13 +6,13 @@
 //! generation, and an outcome of an older one never replaces a newer one.
 
 use crate::determinant::{Method, Sweep};
-use crate::error::SolveError;
 use crate::estimate::Estimates;
 use crate::flutter::FlutterAnalysis;
 use crate::flutter::sensitivity::FlutterSensitivities;
 use crate::flutter::{Air, ConditionResult};
 use crate::model::Model;
 use crate::sensitivity::{self, Sensitivities};
+use crate::solver::SolveError;
 use crate::solver::{Analysis, DEFAULT_SWEEP_POINTS, Solution, Solver, sweep_points};
 use crate::tracking::{Baseline, Tracking};
 use crate::tui::background::{Background, FlutterExtras, JobResult, Outcome, Request};

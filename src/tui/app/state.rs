@@ -13,16 +13,17 @@ use super::results::{Results, boundary_airs};
 use super::types::{Change, Effect, ExportError, InputMode, Message, Panel, RecoveryOffer};
 use super::view_state::ViewState;
 use crate::determinant::Sweep;
-use crate::error::{FieldError, SolveError};
 use crate::estimate::Estimates;
 use crate::flutter::ConditionResult;
 use crate::flutter::FlutterAnalysis;
 use crate::flutter::sensitivity::FlutterSensitivities;
+use crate::model::FieldError;
 use crate::model::{
     ChangedOnDisk, EMBEDDED_EXAMPLE, EMBEDDED_NAME, Field, FileIdentity, Layout, LoadedModel,
     Model, OriginalText, SaveText, Saved, StationField, num,
 };
 use crate::sensitivity::Sensitivities;
+use crate::solver::SolveError;
 use crate::solver::{Analysis, Solution};
 use crate::tracking::Tracking;
 use crate::tui::background::{FlutterExtras, JobResult};

@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 use tui_input::Input;
 
-use crate::error::{IoReason, SaveError};
 use crate::model::{Field, Model, PointMass, Station};
+use crate::model::{IoReason, SaveError};
 use crate::solver::Analysis;
 use crate::tui::keymap;
 
