@@ -10,15 +10,15 @@ use wingmodes::sensitivity::{self, Sensitivities};
 use wingmodes::shapes;
 use wingmodes::units::hz;
 
-use super::{Failure, Loaded, emit, header, load, sig};
+use super::{Failure, Loaded, Unreferenced, emit, header, load, sig};
 use crate::SolveArgs;
 
 /// The estimates, or the one-line reason there are none.
-pub type Estimated = Result<Estimates, String>;
+pub type Estimated = Result<Estimates, Unreferenced>;
 
 /// Estimate every elastic mode of a solution.
 pub fn estimates(l: &Loaded, sol: &wingmodes::Solution) -> Estimated {
-    estimate::estimate(&l.model, sol).map_err(|e| format!("no error estimate: {e}"))
+    estimate::estimate(&l.model, sol).map_err(Unreferenced::Estimate)
 }
 
 /// The estimate of mode `i` as a table cell: `2.1e-6`, `<=3.0e-1` for a bound above the
@@ -41,7 +41,7 @@ pub fn estimate_cell(est: &Estimated, i: usize) -> String {
 /// What the estimate column and its notes say under a table.
 pub fn estimate_notes(est: &Estimated) -> Vec<String> {
     match est {
-        Err(e) => vec![e.clone()],
+        Err(e) => vec![e.to_string()],
         Ok(e) => e.notes.iter().map(|n| n.to_string()).collect(),
     }
 }

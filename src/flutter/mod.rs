@@ -85,6 +85,13 @@ pub enum FlutterError {
     /// A computed quantity came out non-finite (never passed on to callers).
     #[error("{what} is not a finite number")]
     NonFinite { what: &'static str },
+    /// The speed range reaches where the lowest mode's reduced frequency is below
+    /// [`strips::MIN_REDUCED_FREQUENCY`].
+    #[error(
+        "aero.speed_max: {} is beyond the speeds the p-k march goes to: above {limit:.2e} the lowest mode's reduced frequency is below 1e-8; give a speed_max up to that",
+        crate::model::num(*speed_max)
+    )]
+    SpeedBeyondAero { speed_max: f64, limit: f64 },
     /// The p-k march could not advance (its step shrank without end).
     #[error("the p-k march could not advance beyond the speed {speed}")]
     March { speed: f64 },

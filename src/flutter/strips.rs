@@ -306,6 +306,12 @@ impl AeroMatrix {
     }
 }
 
+/// The march goes no faster than where the lowest elastic mode's reduced frequency
+/// `k = ω b_ref / V` falls to this: a `speed_max` beyond it is refused, at once, with the speed
+/// it may go to (`docs/method.md` §"Adaptive march"). The flutter of real wings lies at k of
+/// 0.01 to 2; for the Goland wing the limit is 4.4e9 m/s.
+pub const MIN_REDUCED_FREQUENCY: f64 = 1e-8;
+
 /// The modal aeroelastic system of one solved model: the retained modes, their generalized
 /// stiffness, and the strip integrals that give `A(k)` for any reduced frequency.
 #[derive(Debug, Clone)]
@@ -527,6 +533,18 @@ impl ModalAero {
         };
 
         let sm = solution.modes();
+        let lowest = modes
+            .iter()
+            .filter(|&&i| !sm[i].rigid && sm[i].omega > 0.0)
+            .map(|&i| sm[i].omega)
+            .fold(f64::INFINITY, f64::min);
+        let limit = lowest * b_ref / MIN_REDUCED_FREQUENCY;
+        if limit.is_finite() && aero.speed_max > limit {
+            return Err(FlutterError::SpeedBeyondAero {
+                speed_max: aero.speed_max,
+                limit,
+            });
+        }
         Ok(ModalAero {
             case: solution.analysis().case,
             mode_numbers: modes.iter().map(|&i| sm[i].n).collect(),

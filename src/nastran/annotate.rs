@@ -11,10 +11,28 @@ use super::deck::Deck;
 use crate::model::{Aero, AnalysisDefaults, Model};
 use crate::nastran::{DeckError, DeckProblem};
 
+/// JSON text with every character outside ASCII written as a `\\uXXXX` escape (a surrogate
+/// pair above U+FFFF): the same JSON value, on a line that is plain ASCII, so that no
+/// right-to-left override or other invisible mark in a name reaches the deck as itself.
+fn ascii_json(json: &str) -> String {
+    let mut out = String::with_capacity(json.len());
+    for c in json.chars() {
+        if c.is_ascii() {
+            out.push(c);
+        } else {
+            let mut units = [0u16; 2];
+            for u in c.encode_utf16(&mut units) {
+                out.push_str(&format!("\\u{:04x}", u));
+            }
+        }
+    }
+    out
+}
+
 /// The annotation lines of a model (without the `$`), in the order the importer reads them.
 pub fn lines(model: &Model) -> Vec<String> {
     let mut out = Vec::new();
-    let s = |v: &str| Value::String(v.to_string()).to_string();
+    let s = |v: &str| ascii_json(&Value::String(v.to_string()).to_string());
     out.push(format!("wingmodes: name = {}", s(&model.name)));
     if !model.units.is_empty() {
         out.push(format!("wingmodes: units = {}", s(&model.units)));

@@ -65,11 +65,36 @@ fn card(out: &mut String, name: &str, fields: &[F]) {
     }
 }
 
+/// Characters of a name or file name kept in a comment line of the deck.
+const NAME_CHARS: usize = 200;
+
+/// A name as a deck may hold it: on one line, at most `max` characters (then `…`), with every
+/// control character and bidirectional-override mark (an escape sequence, a bell, a NUL, a
+/// right-to-left override in a model's name) shown as `?`, so that the deck neither acts on a
+/// terminal that prints it nor reads differently from what it holds.
+fn printable_name(s: &str, max: usize) -> String {
+    let mut out: String = s
+        .chars()
+        .take(max)
+        .map(|c| {
+            if c.is_control() || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}') {
+                '?'
+            } else {
+                c
+            }
+        })
+        .collect();
+    if s.chars().nth(max).is_some() {
+        out.push('…');
+    }
+    out
+}
+
 /// The deck. `source` names where the model came from (a file name), for the comments.
 pub fn deck(model: &Model, source: &str) -> String {
     let mut out = String::new();
     let case = model.analysis.case.unwrap_or_default();
-    let clean = |s: &str| s.replace(['\n', '\r'], " ");
+    let clean = |s: &str| printable_name(s, NAME_CHARS);
     let _ = writeln!(
         out,
         "$ Nastran SOL 103 deck of the wingmodes model '{}'",

@@ -276,3 +276,27 @@ fn body_freedom_flutter_and_the_rigid_branches_are_named() {
     assert_rel(rf.flutter.unwrap().speed, first.speed, 1e-7, "body freedom");
     assert_eq!(rf.flutter.unwrap().branch, 3);
 }
+
+/// A `speed_max` far beyond any aerodynamics (1e12 m/s on the Goland wing, where the march
+/// took two minutes and then failed) is refused at once, naming the field and the speed it
+/// may go to; just below that limit the flutter point is the same.
+#[test]
+fn a_speed_max_beyond_the_aerodynamics_is_refused_at_once() {
+    let (model, s) = goland();
+    let far = with_aero(&model, |a| a.speed_max = 1e12);
+    let e = flutter::analyze(&far, &s).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.starts_with("aero.speed_max: 1e12 is beyond the speeds the p-k march goes to"),
+        "{text}"
+    );
+    let limit = match e {
+        flutter::FlutterError::SpeedBeyondAero { limit, .. } => limit,
+        other => panic!("{other}"),
+    };
+    // ω₁ b_ref / 1e-8 for the Goland wing: 48.157 rad/s × 0.9144 m.
+    assert_rel(limit, 48.157 * 0.9144 / 1e-8, 1e-3, "limit");
+    let near = with_aero(&model, |a| a.speed_max = 0.9 * limit);
+    let r = flutter::analyze(&near, &s).unwrap_or_else(|e| panic!("{e}"));
+    assert_rel(r.flutter.unwrap().speed, GOLAND_VF, 1e-6, "flutter speed");
+}

@@ -442,3 +442,45 @@ fn a_uniform_cantilever_meshed_with_twenty_beams_is_one_interval() {
         assert!(rel(*a, *b) < 1e-12, "{a} {b}");
     }
 }
+
+/// A model's name and a point mass's name with escape sequences, a bell, a NUL, a line break
+/// and a right-to-left override (and one of 100,000 characters) reach the deck as printable
+/// text on short lines: the deck does not act on a terminal that shows it, and it still reads
+/// back to the same frequencies.
+#[test]
+fn hostile_names_reach_the_deck_as_printable_short_lines() {
+    let mut m = model("stick_model.yaml");
+    m.name = "\u{1b}[2J\u{1b}[31mred\u{7}\r\nX\u{202e}\u{0}zz".into();
+    m.point_masses[0].name = "a\u{1b}]0;title\u{7}b".into();
+    let deck = nastran::export(&m, "wing\u{1b}[H.yaml");
+    for (i, line) in deck.lines().enumerate() {
+        assert!(
+            !line
+                .chars()
+                .any(|c| c.is_control() || ('\u{202a}'..='\u{202e}').contains(&c)),
+            "line {}: {line:?}",
+            i + 1
+        );
+    }
+    assert!(
+        deck.contains("TITLE = ?[2J?[31mred???X??zz"),
+        "{}",
+        &deck[..400]
+    );
+    let back = nastran::import_text(&deck, "t.bdf", "in-lb-s").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(back.model.stations.len(), m.stations.len());
+    // The annotations bring the names back exactly.
+    assert_eq!(back.model.name, m.name);
+    assert_eq!(back.model.point_masses[0].name, m.point_masses[0].name);
+
+    m.name = "n".repeat(100_000);
+    let deck = nastran::export(&m, "wing.yaml");
+    // Only the annotation that brings the name back is as long as the name.
+    let longest = deck
+        .lines()
+        .filter(|l| !l.starts_with("$wingmodes: name ="))
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap();
+    assert!(longest < 300, "{longest}");
+}
