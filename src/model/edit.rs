@@ -16,6 +16,9 @@ pub const NEW_POINT_MASS_X: f64 = 0.5;
 /// mass.
 pub const NEW_POINT_MASS_SHARE: f64 = 0.01;
 
+/// The shortest interval (a fraction of the span) [`Model::midpoint_station`] splits.
+pub const MIN_SPLIT_INTERVAL: f64 = 1e-9;
+
 /// Why an edit of the station rows or of the point masses cannot be made.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum RowEditError {
@@ -25,6 +28,16 @@ pub enum RowEditError {
     /// A new station goes into an interval of nonzero length; there is none next to the row.
     #[error("no interval to split here (a step: two rows at one x)")]
     NoInterval,
+    /// The interval is too short to hold another station.
+    #[error(
+        "stations[{row}] and stations[{next}] are {} of the span apart: too close to put a station between them",
+        num(*.length)
+    )]
+    TooShortToSplit {
+        row: usize,
+        next: usize,
+        length: f64,
+    },
     /// The first and last rows bound the span.
     #[error("the root and tip stations cannot be deleted")]
     RootOrTip,
@@ -82,7 +95,18 @@ impl Model {
             None
         };
         let (a, b) = pair.ok_or(RowEditError::NoInterval)?;
-        Ok((b, st[a].lerp(&st[b], 0.5)))
+        let mid = st[a].lerp(&st[b], 0.5);
+        // Halving an interval again and again (`i` held down near the tip) would end in a row
+        // at an end's own x, a step nobody asked for; far before that the table describes
+        // nothing a shorter one could not.
+        if st[b].x - st[a].x < MIN_SPLIT_INTERVAL || !(st[a].x < mid.x && mid.x < st[b].x) {
+            return Err(RowEditError::TooShortToSplit {
+                row: a,
+                next: b,
+                length: st[b].x - st[a].x,
+            });
+        }
+        Ok((b, mid))
     }
 
     /// The row that splits station `row` into a step: a copy of it, to go right after it (the
@@ -306,6 +330,36 @@ mod tests {
         moved.stations[row].x = x;
         let e = moved.validate().expect_err("an out-of-order table");
         m.blame_moved_stations(e, &[(row, x)])
+    }
+
+    /// `i` held down at the tip halves the last interval until it is too short, then says so;
+    /// it never makes a row at the tip's own x (a step at the tip).
+    #[test]
+    fn splitting_the_last_interval_again_and_again_stops_before_a_step() {
+        let mut m = stepped();
+        let mut refused = None;
+        for press in 0..80 {
+            let tip = m.stations.len() - 1;
+            match m.midpoint_station(tip) {
+                Ok((at, st)) => m.stations.insert(at, st),
+                Err(e) => {
+                    refused = Some((press, e));
+                    break;
+                }
+            }
+            m.validate()
+                .expect("every accepted split keeps the model valid");
+        }
+        let (press, e) = refused.expect("refused before 80 presses");
+        assert!((25..=40).contains(&press), "{press}");
+        assert!(matches!(e, RowEditError::TooShortToSplit { .. }), "{e}");
+        let n = m.stations.len();
+        assert!(m.stations[n - 2].x < m.stations[n - 1].x);
+        assert!(
+            e.to_string()
+                .contains("too close to put a station between them"),
+            "{e}"
+        );
     }
 
     #[test]

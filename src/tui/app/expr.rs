@@ -103,13 +103,27 @@ pub enum ExprError {
     UnsignedPercent(String),
 }
 
+/// What was typed, as a message quotes it: in full up to 32 characters, else its first 24 and
+/// how long it was, so that the reason after it stays on the status line.
+fn quoted(t: &str) -> String {
+    let n = t.chars().count();
+    if n <= 32 {
+        t.to_string()
+    } else {
+        format!(
+            "{}… ({n} characters)",
+            t.chars().take(24).collect::<String>()
+        )
+    }
+}
+
 /// Parse what was typed (surrounding blanks ignored).
 pub fn parse(text: &str) -> Result<EditExpr, ExprError> {
     let t = text.trim();
     if t.is_empty() {
         return Err(ExprError::Empty);
     }
-    let not_a_number = || ExprError::NotANumber(t.to_string());
+    let not_a_number = || ExprError::NotANumber(quoted(t));
     if let Some(rest) = t.strip_prefix('*') {
         let x = number(rest).ok_or_else(not_a_number)?;
         return Ok(EditExpr::Times(x));
@@ -117,7 +131,7 @@ pub fn parse(text: &str) -> Result<EditExpr, ExprError> {
     if let Some(rest) = t.strip_prefix('/') {
         let x = number(rest).ok_or_else(not_a_number)?;
         if x == 0.0 {
-            return Err(ExprError::DividesByZero(t.to_string()));
+            return Err(ExprError::DividesByZero(quoted(t)));
         }
         return Ok(EditExpr::Divide(x));
     }
@@ -126,7 +140,7 @@ pub fn parse(text: &str) -> Result<EditExpr, ExprError> {
             Some('+') => 1.0,
             Some('-') => -1.0,
             _ => {
-                return Err(ExprError::UnsignedPercent(t.to_string()));
+                return Err(ExprError::UnsignedPercent(quoted(t)));
             }
         };
         let p = number(&rest[1..]).ok_or_else(not_a_number)?;
@@ -141,6 +155,26 @@ pub fn parse(text: &str) -> Result<EditExpr, ExprError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A refusal of a long paste quotes its start and its length, and the reason still fits
+    /// on a status line.
+    #[test]
+    fn a_long_entry_is_quoted_short() {
+        let long = "9".repeat(5000);
+        let e = parse(&long).unwrap_err().to_string();
+        assert!(
+            e.starts_with(&format!(
+                "'{}… (5000 characters)' is not a number",
+                "9".repeat(24)
+            )),
+            "{e}"
+        );
+        assert!(e.chars().count() < 120, "{e}");
+        assert_eq!(
+            parse("abc").unwrap_err().to_string(),
+            format!("'abc' is not a number ({SYNTAX})")
+        );
+    }
 
     #[test]
     fn plain_numbers_are_absolute() {
