@@ -96,6 +96,23 @@ pub enum DeckProblem {
     #[error("has zero length (grids {a} and {b} coincide)")]
     ZeroLength { a: i64, b: i64 },
     #[error(
+        "grid {grid} is {along} along the elastic axis from the root grid {root}, inboard of the grid before it in the chain ({previous}): the axis folds back on itself; the beam model needs it to run from the root to the tip"
+    )]
+    FoldsBack {
+        grid: i64,
+        along: String,
+        previous: String,
+        root: i64,
+    },
+    #[error(
+        "grid {grid} lies {distance} from the root grid {root}, beyond the range of double precision the beam model can work in (at most 1e150)"
+    )]
+    OutOfRange {
+        grid: i64,
+        distance: String,
+        root: i64,
+    },
+    #[error(
         "the orientation vector sets the element's planes {angle} deg from the wing's vertical: vertical and in-plane bending couple, which the beam model cannot take (use a v in the vertical or the chordwise direction)"
     )]
     Oblique { angle: String },

@@ -317,6 +317,16 @@ fn what_cannot_be_mapped_is_a_located_error() {
         ),
         // a bad number, named by its field
         ("", ""),
+        // the axis runs out to grid 4 and back to grid 3: it folds back
+        (
+            "GRID,4,,60.,80.,0.\nCBAR,11,7,2,4,0.,0.,1.\nGRID,3,,45.,60.,0.\nCBAR,12,7,4,3,0.,0.,1.\n",
+            "t.bdf:9: GRID 3: grid 3 is 75 along the elastic axis from the root grid 1, inboard of the grid before it in the chain (100): the axis folds back",
+        ),
+        // a grid beyond double precision's range (squares of lengths would overflow)
+        (
+            "GRID,4,,1.+300,80.,0.\nCBAR,11,7,2,4,0.,0.,1.\n",
+            "t.bdf:7: GRID 4: grid 4 lies 1e300 from the root grid 1, beyond the range",
+        ),
     ];
     for (extra, want) in cases {
         if extra.is_empty() {

@@ -29,6 +29,9 @@ use frame::{Geometry, WingFrame};
 use root::{FuselageSum, mass_in_basic, root_case};
 use stations::{collinear, element_stations, same_values, tidy, tidy_station};
 
+/// The largest grid coordinate (and distance from the root) a deck may have: beyond it the
+/// squares of lengths overflow double precision.
+pub const MAX_COORDINATE: f64 = 1e150;
 /// How straight the axis must be: a grid may lie this fraction of the semispan off the line.
 pub const STRAIGHTNESS: f64 = 1e-5;
 /// How far an orientation vector may lean off the wing's vertical or chordwise direction
@@ -161,6 +164,17 @@ pub fn map(deck: &Deck, bulk: &Bulk, name: &str, units: &str) -> Result<Imported
     }
     let tip = *chain.last().unwrap_or(&root);
     let p0 = pos(root);
+    // Positions whose differences or squares overflow would make lengths infinite or zero.
+    for &g in &chain {
+        let d = (pos(g) - p0).amax().max(pos(g).amax());
+        if !(d <= MAX_COORDINATE) {
+            return Err(cards[bulk.grids[&g].card].error(DeckProblem::OutOfRange {
+                grid: g,
+                distance: short(d),
+                root,
+            }));
+        }
+    }
     let length = (pos(tip) - p0).norm();
     if length == 0.0 {
         return Err(
@@ -174,6 +188,14 @@ pub fn map(deck: &Deck, bulk: &Bulk, name: &str, units: &str) -> Result<Imported
         let r = pos(g) - p0;
         let along = r.dot(&span);
         let off = (r - span * along).norm();
+        if along < last && off <= STRAIGHTNESS * length {
+            return Err(cards[bulk.grids[&g].card].error(DeckProblem::FoldsBack {
+                grid: g,
+                along: short(along),
+                previous: short(last),
+                root,
+            }));
+        }
         if off > STRAIGHTNESS * length || along < last {
             return Err(cards[bulk.grids[&g].card].error(DeckProblem::Curved {
                 grid: g,
