@@ -167,7 +167,7 @@ pub fn map(deck: &Deck, bulk: &Bulk, name: &str, units: &str) -> Result<Imported
     // Positions whose differences or squares overflow would make lengths infinite or zero.
     for &g in &chain {
         let d = (pos(g) - p0).amax().max(pos(g).amax());
-        if !(d <= MAX_COORDINATE) {
+        if d.is_nan() || d > MAX_COORDINATE {
             return Err(cards[bulk.grids[&g].card].error(DeckProblem::OutOfRange {
                 grid: g,
                 distance: short(d),
