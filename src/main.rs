@@ -77,7 +77,7 @@ pub struct ImportArgs {
     #[arg(long)]
     pub units: Option<String>,
     /// Tables only: the semispan L (x in the table is x/L).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub semispan: Option<f64>,
     /// Tables only: the sweep angle in degrees (default 0).
     #[arg(long, allow_negative_numbers = true)]
@@ -254,7 +254,7 @@ pub struct RenderArgs {
     /// Model file, or - for standard input.
     pub model: PathBuf,
     /// Frame size, WxH.
-    #[arg(long, default_value = "120x40")]
+    #[arg(long, default_value = "120x40", allow_hyphen_values = true)]
     pub size: String,
     /// Keys to replay, vim notation: "jj<Enter>1.2e10<Enter>c" (may start with -: --keys -j).
     #[arg(long, default_value = "", allow_hyphen_values = true)]

@@ -6,10 +6,10 @@
 
 use std::path::Path;
 
-use wingmodes::model::{Expect, SaveOutcome, read_source, save};
+use wingmodes::model::read_source;
 use wingmodes::{Model, nastran, spreadsheet};
 
-use super::{Failure, emit, note, printable, usage};
+use super::{Failure, printable, usage, write_output};
 use crate::ImportArgs;
 
 /// What an input file is, by its extension (or `--format`).
@@ -110,37 +110,11 @@ pub fn run(args: &ImportArgs) -> Result<(), Failure> {
         model.name = n.clone();
     }
     let text = model.to_yaml();
-    let say = |notes: &[String]| notes.iter().for_each(|n| note(n));
-    match &args.output {
-        None => {
-            emit(&text)?;
-            say(&notes);
-            Ok(())
-        }
-        Some(out) => {
-            let expect = if args.force {
-                Expect::Overwrite
-            } else {
-                Expect::New
-            };
-            match save(out, &text, expect).map_err(|e| e.to_string())? {
-                SaveOutcome::Saved(_) => {
-                    say(&notes);
-                    note(&format!(
-                        "wingmodes: wrote {}",
-                        printable(&out.display().to_string())
-                    ));
-                    Ok(())
-                }
-                SaveOutcome::Exists(p) => Err(format!(
-                    "{}: exists: name another file, or add --force to replace it",
-                    p.display()
-                )
-                .into()),
-                SaveOutcome::ChangedOnDisk(_) => {
-                    Err(format!("{}: changed while writing", out.display()).into())
-                }
-            }
-        }
-    }
+    write_output(
+        args.output.as_deref(),
+        &text,
+        args.force,
+        &args.input,
+        &notes,
+    )
 }

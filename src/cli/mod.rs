@@ -191,6 +191,57 @@ fn stdout_writable() -> Result<(), Failure> {
     Ok(())
 }
 
+/// Write a command's output: to standard output without `-o` or with `-o -`, else atomically
+/// to the file named, over an existing one only with `force` and never over `input`, the file
+/// the command read (an export or import onto its own source would destroy it). `notes` go to
+/// standard error once the output is written.
+pub fn write_output(
+    out: Option<&std::path::Path>,
+    text: &str,
+    force: bool,
+    input: &std::path::Path,
+    notes: &[String],
+) -> Result<(), Failure> {
+    use wingmodes::model::{Expect, SaveOutcome, save};
+    let say = || notes.iter().for_each(|n| note(n));
+    let Some(out) = out.filter(|o| o.as_os_str() != "-") else {
+        emit(text)?;
+        say();
+        return Ok(());
+    };
+    let same = |a: &std::path::Path, b: &std::path::Path| matches!((std::fs::canonicalize(a), std::fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y);
+    if same(out, input) {
+        return Err(format!(
+            "{}: is the file this command reads: name another output file",
+            printable(&out.display().to_string())
+        )
+        .into());
+    }
+    let expect = if force {
+        Expect::Overwrite
+    } else {
+        Expect::New
+    };
+    match save(out, text, expect).map_err(|e| e.to_string())? {
+        SaveOutcome::Saved(_) => {
+            say();
+            note(&format!(
+                "wingmodes: wrote {}",
+                printable(&out.display().to_string())
+            ));
+            Ok(())
+        }
+        SaveOutcome::Exists(p) => Err(format!(
+            "{}: exists: name another file, or add --force to replace it",
+            p.display()
+        )
+        .into()),
+        SaveOutcome::ChangedOnDisk(_) => {
+            Err(format!("{}: changed while writing", out.display()).into())
+        }
+    }
+}
+
 /// A line for standard error (diagnostics that must not mix with the data on stdout). A
 /// closed stderr is ignored rather than a reason to fail.
 pub fn note(text: &str) {

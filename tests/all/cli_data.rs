@@ -245,6 +245,37 @@ fn import_needs_units_and_reads_decks_and_tables() {
         "{err}"
     );
     refused(&run(&args), 1, &["exists", "--force"]);
+    // Not even with --force over the file the command reads; `-o -` is standard output.
+    let model = tmp("self.yaml");
+    std::fs::copy("models/goland_wing.yaml", &model).unwrap();
+    let m = model.to_str().unwrap();
+    let table = tmp("self.csv");
+    let t = table.to_str().unwrap();
+    ok(&run(&["export", m, "--format", "csv", "-o", t, "--force"]));
+    let csv_before = std::fs::read_to_string(&table).unwrap();
+    for args in [
+        vec!["export", m, "--format", "csv", "-o", m, "--force"],
+        vec![
+            "import",
+            t,
+            "--units",
+            "SI",
+            "--semispan",
+            "6",
+            "-o",
+            t,
+            "--force",
+        ],
+    ] {
+        refused(&run(&args), 1, &["is the file this command reads"]);
+    }
+    assert_eq!(std::fs::read_to_string(&table).unwrap(), csv_before);
+    assert_eq!(
+        std::fs::read_to_string(&model).unwrap(),
+        std::fs::read_to_string("models/goland_wing.yaml").unwrap()
+    );
+    let csv = ok(&run(&["export", m, "--format", "csv", "-o", "-"]));
+    assert!(csv.starts_with("x,m,me,Im,EI,GJ,chord,ea\n"), "{csv}");
 }
 
 #[test]
