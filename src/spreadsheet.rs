@@ -211,6 +211,9 @@ pub fn parse_block(
     columns: &[StationField],
     origin: &str,
 ) -> Result<Table, TableError> {
+    // A terminal pastes its line breaks as carriage returns: as line breaks they number the
+    // rows as the user sees them.
+    let text = &text.replace("\r\n", "\n").replace('\r', "\n");
     let d = sniff_delimiter(text);
     let recs = records(text, d, origin)?;
     let Some((_, first)) = recs.first() else {
@@ -366,6 +369,17 @@ pub fn shapes_csv(model: &Model, sol: &Solution) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A pasted block whose lines a terminal ended with carriage returns names the line of
+    /// the bad cell as the user counts it.
+    #[test]
+    fn a_pasted_block_numbers_its_lines_whatever_ends_them() {
+        for text in ["x,EI\n0.3,abc\n", "x,EI\r0.3,abc\r", "x,EI\r\n0.3,abc"] {
+            let e = parse_block(text, &[StationField::X, StationField::Ei], "paste").unwrap_err();
+            assert_eq!(e.line, Some(2), "{text:?}: {e}");
+            assert!(e.to_string().starts_with("paste:2: "), "{e}");
+        }
+    }
 
     #[test]
     fn columns_in_any_order_and_unknown_ones_refused() {
