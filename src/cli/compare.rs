@@ -8,10 +8,15 @@ use std::fmt::Write;
 use serde_json::json;
 use wingmodes::tracking::{Baseline, MIN_MAC, Tracking};
 
-use super::{Failure, Loaded, emit, header, load, sig};
+use super::{Failure, Loaded, emit, header, load, sig, usage};
 use crate::CompareArgs;
 
 pub fn run(args: &CompareArgs) -> Result<(), Failure> {
+    if args.baseline.as_os_str() == "-" && args.analysis.model.as_os_str() == "-" {
+        return Err(usage(
+            "BASE and NEW are both - : standard input holds one model; give the other as a file",
+        ));
+    }
     let mut base_args = args.analysis.clone();
     base_args.model = args.baseline.clone();
     let base = load(&base_args)?;

@@ -119,6 +119,15 @@ fn compare_refuses_other_units() {
 }
 
 #[test]
+fn compare_takes_standard_input_for_one_model_only() {
+    refused(
+        &run(&["compare", "-", "-"]),
+        2,
+        &["both -", "standard input holds one model"],
+    );
+}
+
+#[test]
 fn import_needs_units_and_reads_decks_and_tables() {
     refused(
         &run(&["import", "tests/all/decks/stick_small.bdf"]),
