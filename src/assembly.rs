@@ -284,21 +284,7 @@ fn add_gram(
     b: &DMatrix<f64>,
     symmetric: bool,
 ) {
-    let np = w.len();
-    let mut scaled = vec![0.0; np];
-    for i in 0..a.ncols() {
-        let ai = &a.as_slice()[i * np..(i + 1) * np];
-        for ((s, x), wi) in scaled.iter_mut().zip(ai).zip(w) {
-            *s = x * wi;
-        }
-        let start = if symmetric { i } else { 0 };
-        for j in start..b.ncols() {
-            let bj = &b.as_slice()[j * np..(j + 1) * np];
-            let v = dot(&scaled, bj);
-            out[(row + i, col + j)] = v;
-            out[(col + j, row + i)] = v;
-        }
-    }
+    set_gram_changed(out, (row, col), a, 0, w, b, 0, symmetric);
 }
 
 /// Build `M` and `K` (`docs/method.md` §"Matrices and assembly"): the integrals

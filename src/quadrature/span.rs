@@ -284,11 +284,25 @@ fn rational_order(rho: f64, plain: bool) -> usize {
 /// one x: a step); its pieces are never cut by rows, only by its own nodes.
 pub type Stiffness = [(f64, f64)];
 
+/// The properties a station row carries weights for, in the order of
+/// [`SpanRule::station_weights`]: m, me, Im, EI, GJ.
+const STATION_PROPERTIES: [fn(&Station) -> f64; 5] =
+    [|s| s.m, |s| s.me, |s| s.im, |s| s.ei, |s| s.gj];
+
+/// The positions of the nearest rows with another x than row `r`'s, inboard and outboard (the
+/// ends of its hat's support); `None` past the root or the tip.
+fn neighbours(rows: &[Station], r: usize) -> (Option<f64>, Option<f64>) {
+    let x = rows[r].x;
+    let lo = rows[..r].iter().rev().find(|s| s.x < x).map(|s| s.x);
+    let hi = rows[r + 1..].iter().find(|s| s.x > x).map(|s| s.x);
+    (lo, hi)
+}
+
 /// Where the table's properties have breaks worth a change of rule: every row at which one of
 /// m, me, Im, EI, GJ steps or changes slope by more than rounding, sorted.
 pub fn table_breaks(table: &StationTable) -> Vec<f64> {
     let rows = table.rows();
-    let props: [fn(&Station) -> f64; 5] = [|s| s.m, |s| s.me, |s| s.im, |s| s.ei, |s| s.gj];
+    let props = STATION_PROPERTIES;
     let scale: [f64; 5] = props.map(|f| rows.iter().map(|s| f(s).abs()).fold(0.0, f64::max));
     // One pass over the distinct positions: rows `i..=j` at x, the last row before and the
     // first row after (the same rule as `Profile::negligible`, without building profiles).
@@ -470,7 +484,7 @@ impl SpanRule {
     /// inside a panel are shared).
     pub fn station_weights(&self, table: &StationTable) -> [Vec<f64>; 5] {
         let rows = table.rows();
-        let props: [fn(&Station) -> f64; 5] = [|s| s.m, |s| s.me, |s| s.im, |s| s.ei, |s| s.gj];
+        let props = STATION_PROPERTIES;
         let profiles = props.map(|f| Profile::of(rows.iter().map(|s| (s.x, f(s)))));
         let refs: Vec<&Profile> = profiles.iter().collect();
         let mut out: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; self.len()]);
@@ -506,7 +520,7 @@ impl SpanRule {
         prev_weights: &[Vec<f64>; 5],
     ) -> ([Vec<f64>; 5], usize) {
         let (rows, old) = (table.rows(), prev_table.rows());
-        let props: [fn(&Station) -> f64; 5] = [|s| s.m, |s| s.me, |s| s.im, |s| s.ei, |s| s.gj];
+        let props = STATION_PROPERTIES;
         let scale = |rows: &[Station], f: fn(&Station) -> f64| {
             rows.iter().map(|s| f(s).abs()).fold(0.0, f64::max)
         };
@@ -520,10 +534,8 @@ impl SpanRule {
         if same_rows {
             for (r, (a, b)) in rows.iter().zip(old).enumerate() {
                 if props.iter().any(|&f| f(a).to_bits() != f(b).to_bits()) {
-                    let x = a.x;
-                    let lo = rows[..r].iter().rev().find(|s| s.x < x).map_or(x, |s| s.x);
-                    let hi = rows[r + 1..].iter().find(|s| s.x > x).map_or(x, |s| s.x);
-                    reach.push((lo, hi));
+                    let (lo, hi) = neighbours(rows, r);
+                    reach.push((lo.unwrap_or(a.x), hi.unwrap_or(a.x)));
                 }
             }
         }
@@ -567,9 +579,7 @@ impl SpanRule {
     pub fn hat_weights(&self, table: &StationTable, r: usize) -> (usize, Vec<f64>) {
         let rows = table.rows();
         let x = rows[r].x;
-        // The neighbouring positions: the nearest row with another x on either side.
-        let lo = rows[..r].iter().rev().find(|s| s.x < x).map(|s| s.x);
-        let hi = rows[r + 1..].iter().find(|s| s.x > x).map(|s| s.x);
+        let (lo, hi) = neighbours(rows, r);
         let same_before = r > 0 && rows[r - 1].x == x;
         let same_after = r + 1 < rows.len() && rows[r + 1].x == x;
         // The hat's own profile: zero at the neighbours, 1 at x on the side(s) this row is.

@@ -571,24 +571,30 @@ mod tests {
         }
     }
 
+    /// `∫₀¹ dt / s(t)` for the piecewise-linear stiffness through `nodes`, by the graded
+    /// composite rule the elements use.
+    fn reciprocal_integral(nodes: Vec<(f64, f64, f64)>) -> f64 {
+        let (lin, r) = Linear::new(nodes);
+        let mut cuts = vec![(0.0, 1.0), (1.0, 0.0)];
+        lin.breaks(&mut cuts);
+        cuts.sort_by(|a, b| a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)));
+        cuts.dedup();
+        let mut got = 0.0;
+        for w in cuts.windows(2) {
+            let len = span(w[0], w[1]);
+            for &(u, wt) in rule() {
+                got += wt * len / lin.at(w[0].0 + u * len, w[0].1 - u * len);
+            }
+        }
+        got / r
+    }
+
     #[test]
     fn graded_rule_integrates_the_reciprocal_of_a_steep_stiffness() {
         // ∫₀¹ dt / s(t) for s linear from p0 to p1: ln(p1/p0)/(p1 − p0), any ratio.
         for ratio in [1.0, 3.0, 1e3, 1e8, 1e12] {
             for (p0, p1) in [(1.0, ratio), (ratio, 1.0)] {
-                let (lin, r) = Linear::new(vec![(0.0, 1.0, p0), (1.0, 0.0, p1)]);
-                let mut cuts = vec![(0.0, 1.0), (1.0, 0.0)];
-                lin.breaks(&mut cuts);
-                cuts.sort_by(|a, b| a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)));
-                cuts.dedup();
-                let mut got = 0.0;
-                for w in cuts.windows(2) {
-                    let len = span(w[0], w[1]);
-                    for &(u, wt) in rule() {
-                        got += wt * len / lin.at(w[0].0 + u * len, w[0].1 - u * len);
-                    }
-                }
-                let got = got / r;
+                let got = reciprocal_integral(vec![(0.0, 1.0, p0), (1.0, 0.0, p1)]);
                 let want = if p0 == p1 {
                     1.0 / p0
                 } else {
@@ -611,19 +617,7 @@ mod tests {
             (0.3, 0.7, 5.0),
             (1.0, 0.0, 0.01),
         ];
-        let (lin, r) = Linear::new(nodes);
-        let mut cuts = vec![(0.0, 1.0), (1.0, 0.0)];
-        lin.breaks(&mut cuts);
-        cuts.sort_by(|a, b| a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)));
-        cuts.dedup();
-        let mut got = 0.0;
-        for w in cuts.windows(2) {
-            let len = span(w[0], w[1]);
-            for &(u, wt) in rule() {
-                got += wt * len / lin.at(w[0].0 + u * len, w[0].1 - u * len);
-            }
-        }
-        let got = got / r;
+        let got = reciprocal_integral(nodes);
         let piece = |a: f64, b: f64, h: f64| h * (b / a).ln() / (b - a);
         let want = piece(2.0, 1e4, 0.3) + piece(5.0, 0.01, 0.7);
         assert!((got - want).abs() < 1e-13 * want, "{got} vs {want}");

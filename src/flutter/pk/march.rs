@@ -1,8 +1,6 @@
 //! The march in speed: matching roots to branches, step control with a predictor, the
 //! unstable real roots, and the branches sampled at the table's speeds.
 
-use nalgebra::DMatrix;
-
 use super::super::FlutterError;
 use super::super::track::{C64, assign, eigenvalues_real, mac, null_vector};
 use super::{
@@ -419,24 +417,17 @@ impl<'a> Solver<'a> {
     /// The real eigenvalues above the neutral band of the quasi-steady state-space matrix at
     /// `v`: the unstable real roots.
     pub(super) fn unstable_real_eigenvalues(&self, v: f64) -> Result<Vec<f64>, FlutterError> {
-        let n = self.modal.n();
         let s = self.scale;
         let (d, e) = self.modal.pk_matrices(v, 0.0);
-        let mut a = DMatrix::zeros(2 * n, 2 * n);
-        for i in 0..n {
-            a[(i, n + i)] = 1.0;
-            for j in 0..n {
-                a[(n + i, j)] = -e[(i, j)] / (s * s);
-                a[(n + i, n + j)] = -d[(i, j)] / s;
-            }
-        }
         let tol = SIGMA_TOL * s;
-        Ok(eigenvalues_real(a, "p-k state-space matrix")?
-            .into_iter()
-            .map(|l| l * s)
-            .filter(|p| p.im.abs() <= self.omega_min && p.re > tol)
-            .map(|p| p.re)
-            .collect())
+        Ok(
+            eigenvalues_real(self.state_space(&d, &e), "p-k state-space matrix")?
+                .into_iter()
+                .map(|l| l * s)
+                .filter(|p| p.im.abs() <= self.omega_min && p.re > tol)
+                .map(|p| p.re)
+                .collect(),
+        )
     }
 
     /// The roots at `v` from the march `trace` (which reaches at least `v`): Newton from the

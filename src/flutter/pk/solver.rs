@@ -261,6 +261,22 @@ impl<'a> Solver<'a> {
         })
     }
 
+    /// The undamped state-space matrix of `p² + D p + E` in `p̂ = p/s`: `[0 I; −E/s² −D/s]`,
+    /// whose entries are of order one.
+    pub(super) fn state_space(&self, d: &DMatrix<f64>, e: &DMatrix<f64>) -> DMatrix<f64> {
+        let n = self.modal.n();
+        let s = self.scale;
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+            for j in 0..n {
+                a[(n + i, j)] = -e[(i, j)] / (s * s);
+                a[(n + i, n + j)] = -d[(i, j)] / s;
+            }
+        }
+        a
+    }
+
     /// Every root with Im p ≥ 0 of the state-space matrix at speed `v` with the aerodynamics
     /// taken at frequency `omega`, each with its eigenvector.
     pub(super) fn candidates(&self, v: f64, omega: f64) -> Result<Vec<Root>, FlutterError> {
@@ -281,15 +297,7 @@ impl<'a> Solver<'a> {
             }
             eigenvalues_complex(a, "p-k state-space matrix")?
         } else {
-            let mut a = DMatrix::zeros(2 * n, 2 * n);
-            for i in 0..n {
-                a[(i, n + i)] = 1.0;
-                for j in 0..n {
-                    a[(n + i, j)] = -e[(i, j)] / (s * s);
-                    a[(n + i, n + j)] = -d[(i, j)] / s;
-                }
-            }
-            eigenvalues_real(a, "p-k state-space matrix")?
+            eigenvalues_real(self.state_space(&d, &e), "p-k state-space matrix")?
         };
         let mut out = Vec::new();
         for l in eig {

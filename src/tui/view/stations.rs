@@ -13,7 +13,7 @@
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Rect};
 use ratatui::style::Modifier;
-use ratatui::widgets::{Cell, Paragraph, Row, Table, TableState};
+use ratatui::widgets::{Block, Cell, Paragraph, Row, Table, TableState};
 
 use super::Theme;
 use super::units::{System, spelled};
@@ -259,7 +259,6 @@ fn station_flutter_sensitivity(s: &FlutterSensitivities, i: usize, q: StationFie
 /// arrives.
 fn draw_flutter_sensitivity(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let focused = app.focus() == Panel::Stations;
-    let stations = &app.model().stations;
     let q = fields::station_column(app.col());
     let sens = app.flutter_sensitivities();
     let (s, title) = match sens {
@@ -282,71 +281,26 @@ fn draw_flutter_sensitivity(f: &mut Frame, area: Rect, app: &App, theme: &Theme)
         area.width,
         focused,
     );
-    let inner = area.width.saturating_sub(2) as usize;
-    let bar_w = inner.saturating_sub(X_WIDTH as usize + 2 * (VALUE_WIDTH as usize + 1) + 1) | 1;
-    let half = bar_w / 2;
-    let axis = if app.ascii() { '|' } else { '│' };
-    let header = Row::new(vec![
-        Cell::from("   x/L"),
-        Cell::from(format!("{:>9}", q.name())),
-        Cell::from(format!("{:>9}", "p/V dV/dp")),
-        Cell::from(if q == StationField::X {
-            "x: a position (h/l: m ... GJ, chord, ea)".to_string()
-        } else {
-            format!("{:>half$}{axis}{:<half$}", "lowers V ", " raises V")
-        }),
-    ])
-    .style(theme.header());
-    let max = s.map_or(0.0, |s| {
-        (0..stations.len())
-            .filter_map(|i| station_flutter_sensitivity(s, i, q))
-            .fold(0.0f64, |m, v| m.max(v.abs()))
-    });
-    let visible = (area.height.saturating_sub(3) as usize).max(1);
-    let first = (app.row() + 1).saturating_sub(visible);
-    let rows = stations
-        .iter()
-        .enumerate()
-        .skip(first)
-        .take(visible)
-        .map(|(r, st)| {
-            let v = s.and_then(|s| station_flutter_sensitivity(s, r, q));
-            let value = match st.get(q) {
-                Some(v) if q == StationField::X => format!("{v:>6.4}"),
-                Some(v) => format!("{:>9}", eng_fit(v, 9)),
-                None => format!("{:>9}", ""),
-            };
-            let cell = Cell::from(value);
-            let cell = if focused && r == app.row() {
-                cell.style(theme.cursor())
-            } else {
-                cell
-            };
-            Row::new(vec![
-                Cell::from(format!("{:>6.4}", st.x)),
-                cell,
-                Cell::from(v.map_or(String::new(), |v| format!("{:>9}", eng_fit(v, 9)))),
-                Cell::from(v.map_or(String::new(), |v| signed_bar(v, max, bar_w, app.ascii()))),
-            ])
-        });
-    let widths = [
-        Constraint::Length(X_WIDTH),
-        Constraint::Length(VALUE_WIDTH),
-        Constraint::Length(VALUE_WIDTH),
-        Constraint::Min(0),
-    ];
-    let table = Table::new(rows, widths)
-        .header(header)
-        .block(block)
-        .column_spacing(1);
-    let mut state = TableState::default().with_selected(Some(app.row() - first));
-    f.render_stateful_widget(table, area, &mut state);
+    bar_table(
+        f,
+        area,
+        app,
+        theme,
+        block,
+        q,
+        [
+            "p/V dV/dp",
+            "x: a position (h/l: m ... GJ, chord, ea)",
+            "lowers V ",
+            " raises V",
+        ],
+        &|i| s.and_then(|s| station_flutter_sensitivity(s, i, q)),
+    );
 }
 
 /// The sensitivity view of the Stations panel (`S`).
 fn draw_sensitivity(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let focused = app.focus() == Panel::Stations;
-    let stations = &app.model().stations;
     let q = STATION_COLUMNS[app.col().min(STATION_COLUMNS.len() - 1)];
     let mode = app.solution().and_then(|s| s.modes().get(app.selected()));
     let sens = app.sensitivities();
@@ -356,26 +310,59 @@ fn draw_sensitivity(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         _ => "Stations: no solution".to_string(),
     };
     let block = theme.block(title, focused);
+    bar_table(
+        f,
+        area,
+        app,
+        theme,
+        block,
+        q,
+        [
+            "p/f df/dp",
+            "x: a position, not a mass or a stiffness (h/l: another column)",
+            "lowers f ",
+            " raises f",
+        ],
+        &|i| sens.and_then(|s| station_sensitivity(s, i, q)),
+    );
+}
+
+/// The table of a sensitivity view: each station's x, its value in column `q`, the logarithmic
+/// sensitivity `value(i)` of station `i` and its signed bar, the bars scaled to the largest.
+/// `labels`: the sensitivity's column heading, the note shown for the x column (a position has
+/// no bar), and the words either side of the bars' axis.
+#[allow(clippy::too_many_arguments)]
+fn bar_table(
+    f: &mut Frame,
+    area: Rect,
+    app: &App,
+    theme: &Theme,
+    block: Block<'_>,
+    q: StationField,
+    labels: [&str; 4],
+    value: &dyn Fn(usize) -> Option<f64>,
+) {
+    let [heading, x_note, lowers, raises] = labels;
+    let focused = app.focus() == Panel::Stations;
+    let stations = &app.model().stations;
     let inner = area.width.saturating_sub(2) as usize;
     let bar_w = inner.saturating_sub(X_WIDTH as usize + 2 * (VALUE_WIDTH as usize + 1) + 1) | 1;
     let header = Row::new(vec![
         Cell::from("   x/L"),
         Cell::from(format!("{:>9}", q.name())),
-        Cell::from(format!("{:>9}", "p/f df/dp")),
+        Cell::from(format!("{heading:>9}")),
         Cell::from(if q == StationField::X {
-            "x: a position, not a mass or a stiffness (h/l: another column)".to_string()
+            x_note.to_string()
         } else {
             let half = bar_w / 2;
             let axis = if app.ascii() { '|' } else { '│' };
-            format!("{:>half$}{axis}{:<half$}", "lowers f ", " raises f")
+            format!("{lowers:>half$}{axis}{raises:<half$}")
         }),
     ])
     .style(theme.header());
-    let max = sens.map_or(0.0, |s| {
-        (0..stations.len())
-            .filter_map(|i| station_sensitivity(s, i, q))
-            .fold(0.0f64, |m, v| m.max(v.abs()))
-    });
+    let max = (0..stations.len())
+        .filter_map(value)
+        .fold(0.0f64, |m, v| m.max(v.abs()));
     let visible = (area.height.saturating_sub(3) as usize).max(1);
     let first = (app.row() + 1).saturating_sub(visible);
     let rows = stations
@@ -384,7 +371,7 @@ fn draw_sensitivity(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         .skip(first)
         .take(visible)
         .map(|(r, st)| {
-            let v = sens.and_then(|s| station_sensitivity(s, r, q));
+            let v = value(r);
             let value = match st.get(q) {
                 Some(v) if q == StationField::X => format!("{v:>6.4}"),
                 Some(v) => format!("{:>9}", eng_fit(v, 9)),
